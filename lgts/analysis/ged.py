@@ -30,8 +30,9 @@ families of the same shape). With ``x`` integral those constraints make ``y`` in
 so ``y`` is left continuous. The objective is the total cost, the constant part being
 "delete every node and edge of the first graph, insert every one of the second".
 Before the program runs, a bipartite assignment of node stars
-(:func:`scipy.optimize.linear_sum_assignment`) improved by local search gives an edit
-path; the program only looks for a strictly cheaper one (an objective cutoff one below,
+(:func:`scipy.optimize.linear_sum_assignment`) improved by iterated local search (swaps
+and moves priced from the edges they touch, random kicks out of local optima) gives an
+edit path; the program only looks for a strictly cheaper one (an objective cutoff one below,
 the costs being integers), and when there is none the heuristic path is proven optimal.
 """
 
@@ -355,9 +356,8 @@ def _heuristic_path(
 
     The assignment (:func:`scipy.optimize.linear_sum_assignment` on the square matrix of
     Riesen and Bunke's bipartite heuristic) prices matching ``i`` to ``k`` as the label
-    cost plus half the out- and in-degree differences; the local search then moves one
-    node to a free node or to deletion, or swaps the matches of two nodes, while the
-    exact cost of the path falls. Forced pairs stay matched.
+    cost plus half the out- and in-degree differences; :func:`_local_search` then
+    improves it. Forced pairs stay matched.
     """
     import numpy as np
     from scipy.optimize import linear_sum_assignment
@@ -384,7 +384,6 @@ def _heuristic_path(
         matrix[i, n2 + i] = node_del + 0.5 * (out1[i] + in1[i]) * edge_del
     for k in range(n2):
         matrix[n1 + k, k] = node_ins + 0.5 * (out2[k] + in2[k]) * edge_ins
-    fixed = dict(forced)
     for i, k in forced:
         row = matrix[i, k]
         matrix[i, :] = big
@@ -395,38 +394,156 @@ def _heuristic_path(
     for r, c in zip(rows, cols):
         if r < n1 and c < n2:
             mapping[r] = int(c)
+    _, mapping = _local_search(n1, edges1, n2, edges2, cost, forced, costs, mapping, deadline)
+    # the search prices moves by their changes, summed; the path's cost, recomputed
+    # whole, is free of rounding
+    return _path_cost(mapping, n2, edges1, set(edges2), len(set(edges2)), cost, costs), mapping
+
+
+#: Perturbations without a better edit path after which :func:`_local_search` stops,
+#: per node of the first graph.
+PATIENCE_PER_NODE = 2
+
+
+def _local_search(
+    n1: int,
+    edges1: Sequence[tuple[int, int]],
+    n2: int,
+    edges2: Sequence[tuple[int, int]],
+    cost: Sequence[Sequence[float]],
+    forced: Sequence[tuple[int, int]],
+    costs: tuple[float, float, float, float],
+    mapping: list[int | None],
+    deadline: float | None = None,
+    seed: int = 0,
+) -> tuple[float, list[int | None]]:
+    """Improve an edit path by iterated local search; deterministic for a given seed.
+
+    A move gives node ``a`` of the first graph another image ``k`` (a node of the second
+    graph, or deletion); when ``k`` is another node's image the two swap. Its price is
+    computed from the edges at ``a`` and at the node it swaps with only. Descent applies
+    improving moves until none is left (a local optimum); then a few random moves kick
+    the path out of it and descent runs again, the new local optimum replacing the
+    current one when it is no worse. The search stops after
+    :data:`PATIENCE_PER_NODE` ``* n1`` kicks in a row without a better path, or at
+    ``deadline``. Forced pairs stay matched.
+
+    Returns:
+        The best path's cost (a sum of move prices, so up to rounding) and the path.
+    """
+    import random
+
+    node_del, node_ins, edge_del, edge_ins = costs
+    edge_gain = edge_del + edge_ins
+    rng = random.Random(seed)
+    out1: list[list[int]] = [[] for _ in range(n1)]
+    in1: list[list[int]] = [[] for _ in range(n1)]
+    for i, j in set(edges1):
+        out1[i].append(j)
+        in1[j].append(i)
     adj2 = set(edges2)
-    m2 = len(adj2)
-    best = _path_cost(mapping, n2, edges1, adj2, m2, cost, costs)
-    free = [i for i in range(n1) if i not in fixed]
-    taken_by = {k: i for i, k in enumerate(mapping) if k is not None}
+    fixed = dict(forced)
     forced2 = set(fixed.values())
-    improved = True
-    while improved:
-        improved = False
+    free = [i for i in range(n1) if i not in fixed]
+    targets: list[int | None] = [k for k in range(n2) if k not in forced2]
+    targets.append(None)
+    mp = list(mapping)
+    holder = {k: i for i, k in enumerate(mp) if k is not None}
+
+    def price(i: int, k: int | None) -> float:
+        # node part of matching i to k, relative to inserting k: deletion or substitution
+        return node_del if k is None else cost[i][k] - node_ins
+
+    def kept_at(a: int, b: int | None) -> int:
+        """Matched edges with an end at a or at b, each counted once."""
+        kept = 0
+        for v, other in ((a, None), (b, a)):
+            if v is None or mp[v] is None:
+                continue
+            kv = mp[v]
+            for j in out1[v]:
+                if j != other and mp[j] is not None and (kv, mp[j]) in adj2:
+                    kept += 1
+            for j in in1[v]:
+                if j != other and mp[j] is not None and (mp[j], kv) in adj2:
+                    kept += 1
+        return kept
+
+    def delta(a: int, k: int | None) -> tuple[float, int | None]:
+        """The change of cost when a gets the image k, and the node it swaps with."""
+        old = mp[a]
+        b = holder.get(k) if k is not None else None
+        before = price(a, old) - edge_gain * kept_at(a, b)
+        if b is not None:
+            before += price(b, k)
+        mp[a] = k
+        if b is not None:
+            mp[b] = old
+        after = price(a, k) - edge_gain * kept_at(a, b)
+        if b is not None:
+            after += price(b, old)
+        mp[a] = old
+        if b is not None:
+            mp[b] = k
+        return after - before, b
+
+    def apply(a: int, k: int | None, b: int | None) -> None:
+        old = mp[a]
+        mp[a] = k
+        if b is not None:
+            mp[b] = old
+        if old is not None:
+            if b is not None:
+                holder[old] = b
+            else:
+                del holder[old]
+        if k is not None:
+            holder[k] = a
+
+    def descend(value: float) -> float:
+        improved = True
+        while improved:
+            improved = False
+            order = list(free)
+            rng.shuffle(order)
+            for a in order:
+                for k in targets:
+                    if k != mp[a]:
+                        change, b = delta(a, k)
+                        if change < -1e-9:
+                            apply(a, k, b)
+                            value += change
+                            improved = True
+        return value
+
+    if not free:
+        return _path_cost(mp, n2, edges1, adj2, len(adj2), cost, costs), mp
+    current = descend(_path_cost(mp, n2, edges1, adj2, len(adj2), cost, costs))
+    best, best_map = current, list(mp)
+    stale = 0
+    while stale < PATIENCE_PER_NODE * n1:
         if deadline is not None and time.perf_counter() > deadline:
             break
-        for a in free:
-            targets: list[int | None] = [k for k in range(n2) if k not in forced2]
-            targets.append(None)
-            for k in targets:
-                old = mapping[a]
-                if k == old:
-                    continue
-                b = taken_by.get(k) if k is not None else None
-                mapping[a] = k
-                if b is not None:
-                    mapping[b] = old
-                value = _path_cost(mapping, n2, edges1, adj2, m2, cost, costs)
-                if value < best - 1e-9:
-                    best = value
-                    improved = True
-                    taken_by = {q: i for i, q in enumerate(mapping) if q is not None}
-                else:
-                    mapping[a] = old
-                    if b is not None:
-                        mapping[b] = k
-    return best, mapping
+        saved, saved_holder, saved_value = list(mp), dict(holder), current
+        value = current
+        for _ in range(rng.randint(2, 4)):
+            a, k = rng.choice(free), rng.choice(targets)
+            if k != mp[a]:
+                change, b = delta(a, k)
+                apply(a, k, b)
+                value += change
+        value = descend(value)
+        if value < best - 1e-9:
+            best, best_map, stale = value, list(mp), 0
+        else:
+            stale += 1
+        if value <= saved_value + 1e-9:
+            current = value
+        else:
+            mp[:] = saved
+            holder.clear()
+            holder.update(saved_holder)
+    return best, best_map
 
 
 def search_edit(

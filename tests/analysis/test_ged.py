@@ -201,3 +201,54 @@ def test_heuristic_path_is_an_upper_bound_with_its_own_cost(seed):
     assert exact.exact and value >= exact.value
     ilp = optimize_edit(8, edges1, 7, edges2, cost, forced=forced)
     assert ilp.exact and ilp.value == exact.value and ilp.lower_bound == exact.value
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_local_search_prices_moves_right_under_general_costs(seed):
+    # the search sums the price changes of its moves; with costs that are not all
+    # equal (and exact in binary) the sum must be the recomputed cost of the path
+    from lgts.analysis.ged import _local_search, _path_cost
+
+    rng = random.Random(300 + seed)
+    n1, n2 = rng.randint(4, 9), rng.randint(4, 9)
+    edges1 = sorted({(i, j) for i in range(n1) for j in range(n1) if i != j and rng.random() < .3})
+    edges2 = sorted({(k, q) for k in range(n2) for q in range(n2) if k != q and rng.random() < .3})
+    cost = [[rng.choice([0.0, 0.5, 1.0, 3.0]) for _ in range(n2)] for _ in range(n1)]
+    costs = (0.75, 1.25, 0.5, 1.5)
+    start: list[int | None] = [None] * n1
+    for i in rng.sample(range(n1), min(n1, n2) - 1):
+        start[i] = rng.choice([k for k in range(n2) if k not in start])
+    forced = [(0, start[0])] if start[0] is not None else []
+    value, mapping = _local_search(n1, edges1, n2, edges2, cost, forced, costs, start,
+                                   seed=seed)
+    assert value == _path_cost(mapping, n2, edges1, set(edges2), len(edges2), cost, costs)
+    assert value <= _path_cost(start, n2, edges1, set(edges2), len(edges2), cost, costs)
+    assert all(mapping[i] == k for i, k in forced)
+    images = [k for k in mapping if k is not None]
+    assert len(images) == len(set(images))
+    # and the edit path is optimal for the integer program's costs more often than not
+    exact = optimize_edit(n1, edges1, n2, edges2, cost, forced=forced,
+                          node_del_cost=costs[0], node_ins_cost=costs[1],
+                          edge_del_cost=costs[2], edge_ins_cost=costs[3])
+    assert exact.exact and value >= exact.value - 1e-9
+
+
+def test_heuristic_path_is_mostly_optimal_on_10_node_pairs():
+    from lgts.analysis.ged import _heuristic_path, label_costs
+
+    hits = 0
+    for seed in range(10):
+        rng = random.Random(400 + seed)
+        g1 = random_dag(rng, 10, 20, "u")
+        g2 = random_dag(rng, 10, 20, "v")
+        index1 = {n: i for i, n in enumerate(g1.nodes)}
+        index2 = {n: k for k, n in enumerate(g2.nodes)}
+        edges1 = [(index1[s], index1[d]) for s, d in g1.edges]
+        edges2 = [(index2[s], index2[d]) for s, d in g2.edges]
+        cost = label_costs(g1, g2)
+        forced = [(index1[g1.start], index2[g2.start])]
+        value, _ = _heuristic_path(10, edges1, 10, edges2, cost, forced, (1, 1, 1, 1))
+        exact = graph_edit_distance(g1, g2)
+        assert exact.exact and value >= exact.value
+        hits += value == exact.value
+    assert hits >= 8
