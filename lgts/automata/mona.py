@@ -34,7 +34,7 @@ import signal
 import subprocess
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Generator, Sequence
 
 from lgts.automata.automaton import Automaton
 from lgts.automata.bdd import Function, manager, paused_gc
@@ -53,7 +53,8 @@ _Term = tuple[str | None, int]
 def mona_program(formula: F.Formula) -> tuple[str, tuple[str, ...]]:
     """Return the MONA program of ``formula`` and the atom names, in variable order.
 
-    Atom ``atoms[i]`` is the second-order variable ``A{i}``.
+    Atom ``atoms[i]`` is the second-order variable ``A{i}``. The program is written
+    with an explicit stack, in time linear in its length, at any nesting depth.
 
     Examples:
         >>> from lgts.logic import parse
@@ -76,8 +77,22 @@ def mona_program(formula: F.Formula) -> tuple[str, tuple[str, ...]]:
     return "\n".join(lines) + "\n", names
 
 
+#: Program text under construction: a string, or a tuple of pieces to concatenate.
+#: Joining once at the end keeps deep formulas linear (no copying of the text per level).
+_Piece = str | tuple["_Piece", ...]
+
+#: What encoding one node asks for: the text of (sub-formula, position term) pairs.
+_Steps = Generator[tuple[F.Formula, _Term], _Piece, _Piece]
+
+
 class _Encoder:
-    """The first-order reading of a formula at a position term, with fresh variables."""
+    """The first-order reading of a formula at a position term, with fresh variables.
+
+    Each node's reading is a generator (:meth:`_steps`) that yields the
+    (sub-formula, term) pairs it needs and is sent their text back; :meth:`encode`
+    runs these generators on an explicit stack, so fresh variables are numbered in the
+    same order as a recursive walk would number them, without recursion.
+    """
 
     def __init__(self, variables: dict[str, str]) -> None:
         self.variables = variables
@@ -99,9 +114,24 @@ class _Encoder:
         """``t <= v`` (or ``t < v``); ``true`` for ``0 <= v``."""
         return "true" if t == (None, 0) and op == "<=" else f"{self.term(t)} {op} {v}"
 
-    def encode(self, node: F.Formula, t: _Term) -> str:  # noqa: C901
+    def encode(self, node: F.Formula, t: _Term) -> str:
+        """The text of ``node`` read at position term ``t``."""
+        stack = [self._steps(node, t)]
+        value: _Piece | None = None
+        while stack:
+            try:
+                request = stack[-1].send(value)  # type: ignore[arg-type]
+            except StopIteration as done:
+                stack.pop()
+                value = done.value
+                continue
+            stack.append(self._steps(*request))
+            value = None
+        return _text(value)  # type: ignore[arg-type]
+
+    def _steps(self, node: F.Formula, t: _Term) -> _Steps:  # noqa: C901
         if isinstance(node, (F.And, F.Or)):
-            # Flatten chains so that long conjunctions do not recurse once per operand.
+            # Flatten chains so that long conjunctions are one flat MONA conjunction.
             kind = type(node)
             parts: list[F.Formula] = []
             stack = [node]
@@ -113,7 +143,10 @@ class _Encoder:
                 else:
                     parts.append(item)
             symbol = " & " if kind is F.And else " | "
-            return "(" + symbol.join(self.encode(p, t) for p in parts) + ")"
+            texts = []
+            for part in parts:
+                texts.append((yield part, t))
+            return ("(", *_joined(symbol, texts), ")")
         if isinstance(node, F.Atom):
             return f"({self.term(t)} in {self.variables[node.name]})"
         if isinstance(node, F.TrueF):
@@ -123,33 +156,32 @@ class _Encoder:
         if isinstance(node, F.Last):
             return f"({self.term(t)} = max($))"
         if isinstance(node, F.Not):
-            return f"(~{self.encode(node.arg, t)})"
-        if isinstance(node, F.Implies):
-            return f"({self.encode(node.left, t)} => {self.encode(node.right, t)})"
-        if isinstance(node, F.Equiv):
-            return f"({self.encode(node.left, t)} <=> {self.encode(node.right, t)})"
+            return ("(~", (yield node.arg, t), ")")
+        if isinstance(node, (F.Implies, F.Equiv)):
+            left = yield node.left, t
+            right = yield node.right, t
+            return ("(", left, " => " if isinstance(node, F.Implies) else " <=> ", right, ")")
         if isinstance(node, (F.Next, F.WeakNext)):
-            following = (t[0], t[1] + 1)
-            arg = self.encode(node.arg, following)
+            arg = yield node.arg, (t[0], t[1] + 1)
             if isinstance(node, F.Next):
-                return f"(({self.term(t)} < max($)) & {arg})"
-            return f"(({self.term(t)} = max($)) | {arg})"
+                return (f"(({self.term(t)} < max($)) & ", arg, ")")
+            return (f"(({self.term(t)} = max($)) | ", arg, ")")
         if isinstance(node, F.Eventually):
             v = self.fresh()
-            return f"(ex1 {v}: {_and(self.after(t, v), self.encode(node.arg, (v, 0)))})"
+            return (f"(ex1 {v}: ", _and(self.after(t, v), (yield node.arg, (v, 0))), ")")
         if isinstance(node, F.Always):
             v = self.fresh()
-            return f"(all1 {v}: {_implies(self.after(t, v), self.encode(node.arg, (v, 0)))})"
+            return (f"(all1 {v}: ", _implies(self.after(t, v), (yield node.arg, (v, 0))), ")")
         if isinstance(node, (F.Until, F.StrongRelease)):
             # f U g: g at some v >= t, f on [t, v); f M g = g U (f & g).
             v, w = self.fresh(), self.fresh()
-            target = self.encode(node.right, (v, 0))
+            target = yield node.right, (v, 0)
             if isinstance(node, F.StrongRelease):
-                target = _and(self.encode(node.left, (v, 0)), target)
+                target = _and((yield node.left, (v, 0)), target)
             hold = node.left if isinstance(node, F.Until) else node.right
-            before = _implies(_and(self.after(t, w), f"{w} < {v}"), self.encode(hold, (w, 0)))
-            prefix = "true" if before == "true" else f"(all1 {w}: {before})"
-            return f"(ex1 {v}: {_and(self.after(t, v), target, prefix)})"
+            before = _implies(_and(self.after(t, w), f"{w} < {v}"), (yield hold, (w, 0)))
+            prefix = "true" if before == "true" else (f"(all1 {w}: ", before, ")")
+            return (f"(ex1 {v}: ", _and(self.after(t, v), target, prefix), ")")
         if not isinstance(node, (F.Release, F.WeakUntil)):
             raise TypeError(f"not a formula node: {node!r}")
         # f R g: g at every v >= t unless f at some w in [t, v);
@@ -159,20 +191,42 @@ class _Encoder:
             hold, escape, op = node.right, node.left, "<"
         else:
             hold, escape, op = node.left, node.right, "<="
-        witness = _and(self.after(t, w), f"{w} {op} {v}", self.encode(escape, (w, 0)))
-        body = f"({self.encode(hold, (v, 0))} | (ex1 {w}: {witness}))"
-        return f"(all1 {v}: {_implies(self.after(t, v), body)})"
+        witness = _and(self.after(t, w), f"{w} {op} {v}", (yield escape, (w, 0)))
+        body = ("(", (yield hold, (v, 0)), f" | (ex1 {w}: ", witness, "))")
+        return (f"(all1 {v}: ", _implies(self.after(t, v), body), ")")
 
 
-def _and(*parts: str) -> str:
+def _joined(separator: str, parts: Sequence[_Piece]) -> list[_Piece]:
+    out: list[_Piece] = []
+    for i, part in enumerate(parts):
+        if i:
+            out.append(separator)
+        out.append(part)
+    return out
+
+
+def _and(*parts: _Piece) -> _Piece:
     kept = [p for p in parts if p != "true"]
     if not kept:
         return "true"
-    return kept[0] if len(kept) == 1 else "(" + " & ".join(kept) + ")"
+    return kept[0] if len(kept) == 1 else ("(", *_joined(" & ", kept), ")")
 
 
-def _implies(condition: str, conclusion: str) -> str:
-    return conclusion if condition == "true" else f"({condition} => {conclusion})"
+def _implies(condition: _Piece, conclusion: _Piece) -> _Piece:
+    return conclusion if condition == "true" else ("(", condition, " => ", conclusion, ")")
+
+
+def _text(piece: _Piece) -> str:
+    """Concatenate a piece, left to right, with an explicit stack."""
+    out: list[str] = []
+    stack = [piece]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            out.append(item)
+        else:
+            stack.extend(reversed(item))
+    return "".join(out)
 
 
 def find_mona(binary: str = "mona") -> str:
@@ -243,6 +297,11 @@ def run_mona(
         reason = f"exit status {proc.returncode}"
         if proc.returncode < 0:
             reason = f"killed by signal {-proc.returncode}"
+        if _PARSER_OVERFLOW.search(detail):
+            raise BackendError(
+                f"mona's parser ran out of stack on the program, which nests "
+                f"{_nesting(program)} parentheses deep: MONA cannot read a formula nested "
+                f"this deeply")
         hint = ""
         if memory_mb is not None and (
             proc.returncode != 0 or "memory" in detail.lower() or "alloc" in detail.lower()
@@ -250,6 +309,22 @@ def run_mona(
             hint = f" (memory limit {memory_mb} MiB; raise it with memory_mb=...)"
         raise BackendError(f"mona failed ({reason}){hint}: {detail or 'no output'}")
     return out
+
+
+#: What MONA's (bison) parser says when its stack overflows on a deeply nested program.
+_PARSER_OVERFLOW = re.compile(r"near line \d+: memory exhausted")
+
+
+def _nesting(program: str) -> int:
+    """The deepest parenthesis nesting in ``program``."""
+    deepest = level = 0
+    for char in program:
+        if char == "(":
+            level += 1
+            deepest = max(deepest, level)
+        elif char == ")":
+            level -= 1
+    return deepest
 
 
 def _kill(proc: subprocess.Popen) -> None:

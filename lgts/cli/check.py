@@ -75,7 +75,7 @@ def _run(args: argparse.Namespace) -> int:
 
     formula = load_spec(args.spec)
     trace = load_trace(args.trace)
-    dfa = translate(formula, args)
+    dfa = translate(formula, args, args.spec)
     names = atoms(formula)
     unknown = sorted({a for letter in trace for a in letter} - names)
     for name in unknown:

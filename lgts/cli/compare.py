@@ -39,7 +39,7 @@ def _run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from lgts.analysis.compare import compare
-    from lgts.cli._common import write_output
+    from lgts.cli._common import nesting_guard, write_output
     from lgts.cli.graph import load_llm_graph
     from lgts.errors import InputError
     from lgts.logic import parse_file
@@ -52,8 +52,9 @@ def _run(args: argparse.Namespace) -> int:
     llm_graph, record, domain = load_llm_graph(Path(args.llm), args.domain)
     spec = parse_file(oracle_path)
     start = domain.start if domain is not None else None
-    result = compare(llm_graph, spec, paths=record.paths, start_label=start,
-                     ged_timeout=args.ged_timeout)
+    with nesting_guard(str(oracle_path), spec, step="compare"):
+        result = compare(llm_graph, spec, paths=record.paths, start_label=start,
+                         ged_timeout=args.ged_timeout)
     if args.json:
         write_output(json.dumps(result.to_json(), indent=2), None)
     else:

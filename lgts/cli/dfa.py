@@ -71,19 +71,28 @@ def load_spec(path: str) -> Formula:
                          f"{err.start})") from None
 
 
-def translate(formula: Formula, args: argparse.Namespace) -> Automaton:
+def translate(
+    formula: Formula, args: argparse.Namespace, source: str = "<formula>"
+) -> Automaton:
     """Translate ``formula`` with ``args.backend`` under ``args.timeout``.
 
     States are numbered canonically (:func:`lgts.automata.formats.canonical`), so every
     backend prints the same automaton with the same state numbers.
 
+    Args:
+        formula: the formula.
+        args: the parsed options (``backend``, ``timeout``).
+        source: the file the formula came from, named in errors.
+
     Raises:
         UnknownNameError: the backend is not known (with the nearest name).
-        InputError: the timeout is not positive.
+        InputError: the timeout is not positive, or the formula is nested too deeply
+            for the backend (it ran out of Python's recursion depth; names the depth).
         BackendError: the backend is missing or failed (BackendTimeout: too slow).
     """
     from lgts.automata import BACKENDS, to_dfa
     from lgts.automata.formats import canonical
+    from lgts.cli._common import nesting_guard
     from lgts.errors import InputError, UnknownNameError
 
     if args.backend not in BACKENDS:
@@ -93,19 +102,24 @@ def translate(formula: Formula, args: argparse.Namespace) -> Automaton:
         if not args.timeout > 0:
             raise InputError(f"--timeout must be positive, got {args.timeout!r}")
         options["timeout"] = args.timeout
-    return canonical(to_dfa(formula, backend=args.backend, **options))
+    others = " or ".join(f"--backend {b}" for b in BACKENDS if b != args.backend)
+    with nesting_guard(source, formula, step=f"translate with the {args.backend} backend",
+                       hint=f"nest fewer levels, or try {others}"):
+        return canonical(to_dfa(formula, backend=args.backend, **options))
 
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.automata.formats import FORMATS, render
-    from lgts.cli._common import write_output
+    from lgts.cli._common import nesting_guard, write_output
     from lgts.errors import UnknownNameError
 
     if args.format not in FORMATS:
         raise UnknownNameError("format", args.format, FORMATS)
     formula = load_spec(args.spec)
-    dfa = translate(formula, args)
-    write_output(render(dfa, args.format, name=args.spec), args.output)
+    dfa = translate(formula, args, args.spec)
+    with nesting_guard(args.spec, formula, step=f"print its DFA as {args.format}"):
+        text = render(dfa, args.format, name=args.spec)
+    write_output(text, args.output)
     if args.output not in (None, "-"):
         print(f"wrote {args.output} ({dfa.num_states} states, {args.format})")
     return 0

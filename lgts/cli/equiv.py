@@ -37,7 +37,7 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.cli.dfa import load_spec, translate
 
     fa, fb = load_spec(args.a), load_spec(args.b)
-    da, db = translate(fa, args), translate(fb, args)
+    da, db = translate(fa, args, args.a), translate(fb, args, args.b)
     same, trace = equivalent(da, db)
     result: dict[str, Any] = {
         "a": args.a, "b": args.b, "equivalent": same,

@@ -87,17 +87,19 @@ def load_llm_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, An
     by :func:`lgts.llm.load_llm_json`: a ``domain.toml`` beside the file, a shipped
     domain, a relative path); a ``domain`` key that resolves to nothing is an error.
     """
+    from lgts.cli._common import nesting_guard
     from lgts.llm.record import load_llm_json
 
     if not path.is_file():
         raise FileNotFoundError(2, "no such file", str(path))
     domain = resolve_domain(domain_arg, None)
-    record = load_llm_json(path, domain=domain)
-    if domain is None:
-        domain = record.checked_domain
-    if domain is None and record.domain:
-        domain = resolve_domain(None, record.domain)  # unknown name: did-you-mean error
-    return record.graph(domain), record, domain
+    with nesting_guard(str(path), step="read"):
+        record = load_llm_json(path, domain=domain)
+        if domain is None:
+            domain = record.checked_domain
+        if domain is None and record.domain:
+            domain = resolve_domain(None, record.domain)  # unknown name: did-you-mean error
+        return record.graph(domain), record, domain
 
 
 def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, Any]:
@@ -107,6 +109,7 @@ def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, A
     ``domain_arg`` when given, else the ``domain.toml`` next to the spec, if any.
     """
     from lgts.automata import to_dfa
+    from lgts.cli._common import nesting_guard
     from lgts.graphs.subgoal import SubgoalGraph
     from lgts.logic import parse_file
 
@@ -114,5 +117,6 @@ def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, A
     sibling = path.parent / "domain.toml"
     domain = resolve_domain(domain_arg, sibling if sibling.is_file() else None)
     start = domain.start if domain is not None else None
-    graph = SubgoalGraph.from_automaton(to_dfa(spec), start_label=start, source=str(path))
+    with nesting_guard(str(path), spec, step="build an oracle graph from"):
+        graph = SubgoalGraph.from_automaton(to_dfa(spec), start_label=start, source=str(path))
     return graph, spec

@@ -26,11 +26,11 @@ from functools import cache
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedInput, VisitError
-from lark.visitors import merge_transformers
+from lark.visitors import Transformer_NonRecursive, merge_transformers
 
 from lgts.errors import SpecSyntaxError
 from lgts.logic import formula as F
-from lgts.logic.parser import FormulaBuilder, syntax_error
+from lgts.logic.parser import FormulaBuilder, _EmptyAtom, syntax_error
 from lgts.resources import grammar_dir
 
 #: A state: the literals (atoms or negated atoms) of one conjunction, as written.
@@ -81,7 +81,7 @@ class ReadAnswer:
 
 
 @v_args(inline=True)
-class _AnswerBuilder(Transformer):
+class _AnswerBuilder(Transformer_NonRecursive):
     """Build states and paths; atoms come from ltlf.lark's rules (merged below)."""
 
     @staticmethod
@@ -149,6 +149,8 @@ def _parse(text: str, start: str, file: str = "<answer>"):
     try:
         return _builder().transform(tree)
     except VisitError as err:
+        if isinstance(err.orig_exc, _EmptyAtom):
+            raise err.orig_exc.located(text, file) from None
         raise err.orig_exc from None
 
 

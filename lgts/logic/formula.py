@@ -8,6 +8,11 @@ translation) are functions over these classes, not methods, following the
 Binary connectives are binary nodes: ``a & b & c`` is ``And(And(a, b), c)``. That keeps
 ``parse(to_string(f)) == f`` exact. Use :func:`conjunction` and :func:`disjunction` to
 build n-ary formulas from iterables.
+
+Every operation on formulas walks them with an explicit stack, never by recursion, so
+formulas nested far deeper than Python's recursion limit (``X X ... X a`` with 100,000
+``X``) are built, hashed, compared and printed like any other. Each node keeps its
+hash once computed, so hashing again is constant time and :func:`subformulas` is linear.
 """
 
 from __future__ import annotations
@@ -28,9 +33,35 @@ _GROUND_RE = re.compile(rf"({_IDENT})\((\s*[A-Za-z0-9_]+(?:\s*,\s*[A-Za-z0-9_]+)
 
 
 class Formula:
-    """Base class of every formula node."""
+    """Base class of every formula node.
 
-    __slots__ = ()
+    Equality is structural. A node computes its hash on first use, from its children's,
+    and keeps it. Neither walks by recursion, so formulas of any depth can be
+    dictionary keys, and hashing a node again is constant time.
+    """
+
+    __slots__ = ("_hash",)
+
+    def __hash__(self) -> int:
+        try:
+            return self._hash
+        except AttributeError:
+            return _rehash(self)
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not type(self):
+            return NotImplemented
+        return _same(self, other)  # type: ignore[arg-type]
+
+    def __repr__(self) -> str:
+        return _repr(self)
+
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
+        # Rebuilt through the constructor: a stored hash is never carried to another
+        # process (string hashes differ between processes).
+        return type(self), tuple(getattr(self, name) for name in _fields(type(self)))
 
     # Operators build formulas, so that notebooks can write ``a & ~b``.
     def __and__(self, other: Formula) -> Formula:
@@ -74,28 +105,94 @@ def _binary(cls: type) -> type:
     return cls
 
 
-@dataclass(frozen=True, slots=True, repr=False)
+def _fields(cls: type) -> tuple[str, ...]:
+    """The field names of a node class (``()`` for the constants)."""
+    return getattr(cls, "__match_args__", ())
+
+
+_set = object.__setattr__  # frozen dataclasses refuse plain assignment
+
+
+def _rehash(node: Formula) -> int:
+    """Compute and keep the hash of ``node`` and of the nodes below it that lack one.
+
+    Post-order with an explicit stack: a node stays on the stack until its children
+    have their hashes; each node is hashed once.
+    """
+    stack = [node]
+    while stack:
+        item = stack[-1]
+        missing = [child for child in children(item) if not hasattr(child, "_hash")]
+        if missing:
+            stack.extend(missing)
+            continue
+        stack.pop()
+        if not hasattr(item, "_hash"):  # a shared node may have been pushed twice
+            if isinstance(item, Atom):
+                value = hash((Atom, item.name))
+            else:
+                value = hash((type(item), *(child._hash for child in children(item))))
+            _set(item, "_hash", value)
+    return node._hash
+
+
+def _same(a: Formula, b: Formula) -> bool:
+    """Structural equality, pair by pair with an explicit stack."""
+    stack = [(a, b)]
+    pop, push = stack.pop, stack.append
+    while stack:
+        x, y = pop()
+        if x is y:
+            continue
+        kind = type(x)
+        if kind is not type(y):
+            return False
+        if kind in _UNARY_TYPES:
+            push((x.arg, y.arg))  # type: ignore[attr-defined]
+        elif kind in _BINARY_TYPES:
+            push((x.right, y.right))  # type: ignore[attr-defined]
+            push((x.left, y.left))  # type: ignore[attr-defined]
+        elif isinstance(x, Atom) and x.name != y.name:  # type: ignore[attr-defined]
+            return False
+    return True
+
+
+def _repr(node: Formula) -> str:
+    """The dataclass-style repr (``Not(arg=Atom(name='a'))``), built without recursion."""
+    out: list[str] = []
+    stack: list[Formula | str] = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            out.append(item)
+        elif isinstance(item, Atom):
+            out.append(f"Atom(name={item.name!r})")
+        else:
+            names = _fields(type(item))
+            out.append(f"{type(item).__qualname__}(")
+            stack.append(")")
+            for i, name in reversed(list(enumerate(names))):
+                stack.append(getattr(item, name))
+                stack.append(f"{', ' if i else ''}{name}=")
+    return "".join(out)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class TrueF(Formula):
     """The constant true (``true``, ``tt``)."""
 
-    def __repr__(self) -> str:
-        return "TrueF()"
 
-
-@dataclass(frozen=True, slots=True, repr=False)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class FalseF(Formula):
     """The constant false (``false``, ``ff``)."""
 
-    def __repr__(self) -> str:
-        return "FalseF()"
 
-
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Last(Formula):
     """``last``: true exactly at the last position of the trace."""
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class End(Formula):
     """``end``: true only on the empty remainder of a trace.
 
@@ -104,7 +201,7 @@ class End(Formula):
     """
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Atom(Formula):
     """A ground atom: ``a``, ``Holding(Key_1)``, ``At(Green_Goal)`` or ``"any text"``.
 
@@ -160,7 +257,7 @@ def is_bare_name(name: str) -> bool:
     )
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_unary
 class Not(Formula):
     """Negation ``!arg``."""
@@ -168,7 +265,7 @@ class Not(Formula):
     arg: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class And(Formula):
     """Conjunction ``left & right``."""
@@ -177,7 +274,7 @@ class And(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class Or(Formula):
     """Disjunction ``left | right``."""
@@ -186,7 +283,7 @@ class Or(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class Implies(Formula):
     """Implication ``left -> right``."""
@@ -195,7 +292,7 @@ class Implies(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class Equiv(Formula):
     """Equivalence ``left <-> right``."""
@@ -204,7 +301,7 @@ class Equiv(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_unary
 class Next(Formula):
     """Strong next: a next position exists and ``arg`` holds there."""
@@ -212,7 +309,7 @@ class Next(Formula):
     arg: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_unary
 class WeakNext(Formula):
     """Weak next: no next position exists, or ``arg`` holds there."""
@@ -220,7 +317,7 @@ class WeakNext(Formula):
     arg: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_unary
 class Eventually(Formula):
     """``F arg``: ``arg`` holds at this or a later position."""
@@ -228,7 +325,7 @@ class Eventually(Formula):
     arg: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_unary
 class Always(Formula):
     """``G arg``: ``arg`` holds at this and every later position."""
@@ -236,7 +333,7 @@ class Always(Formula):
     arg: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class Until(Formula):
     """``left U right``: right holds eventually, left at every position before."""
@@ -245,7 +342,7 @@ class Until(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class Release(Formula):
     """``left R right``: right holds up to and including the first position of left.
@@ -257,7 +354,7 @@ class Release(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class WeakUntil(Formula):
     """``left W right``: ``left U right``, or left holds to the end."""
@@ -266,7 +363,7 @@ class WeakUntil(Formula):
     right: Formula
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 @_binary
 class StrongRelease(Formula):
     """``left M right``: ``left R right`` and left holds eventually."""
@@ -280,6 +377,8 @@ FALSE = FalseF()
 
 UNARY = (Not, Next, WeakNext, Eventually, Always)
 BINARY = (And, Or, Implies, Equiv, Until, Release, WeakUntil, StrongRelease)
+_UNARY_TYPES = frozenset(UNARY)
+_BINARY_TYPES = frozenset(BINARY)
 TEMPORAL = (Next, WeakNext, Eventually, Always, Until, Release, WeakUntil, StrongRelease, Last, End)
 
 
@@ -337,18 +436,36 @@ def atoms(formula: Formula) -> frozenset[str]:
     return frozenset(node.name for node in subformulas(formula) if isinstance(node, Atom))
 
 
+def depth(formula: Formula) -> int:
+    """Return the nesting depth of ``formula``: 1 for an atom or constant.
+
+    Examples:
+        >>> depth(Atom("a")), depth(Not(Not(Atom("a")))), depth(conjunction([Atom("a")] * 4))
+        (1, 3, 4)
+    """
+    heights: dict[Formula, int] = {}
+    for node in subformulas(formula):
+        heights[node] = 1 + max((heights[child] for child in children(node)), default=0)
+    return heights[formula]
+
+
 def is_propositional(formula: Formula) -> bool:
     """Whether ``formula`` has no temporal operator (and no ``last``/``end``)."""
     return not any(isinstance(node, TEMPORAL) for node in subformulas(formula))
 
 
 def conjuncts(formula: Formula) -> list[Formula]:
-    """Split nested conjunctions into their conjuncts, left to right."""
-    if isinstance(formula, And):
-        return conjuncts(formula.left) + conjuncts(formula.right)
-    if isinstance(formula, TrueF):
-        return []
-    return [formula]
+    """Split nested conjunctions into their conjuncts, left to right (``true`` dropped)."""
+    parts: list[Formula] = []
+    stack = [formula]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, And):
+            stack.append(item.right)
+            stack.append(item.left)
+        elif not isinstance(item, TrueF):
+            parts.append(item)
+    return parts
 
 
 def literals(formula: Formula) -> tuple[frozenset[str], frozenset[str]] | None:

@@ -1,7 +1,8 @@
 """Parse LTLf formulas and ``.ltlf`` spec files into :mod:`lgts.logic.formula` trees.
 
-The grammar is ``grammars/ltlf.lark`` (LALR, positions propagated), built once per
-process on first use. Two dialects differ only in how ``X`` reads:
+The grammar is ``grammars/ltlf.lark`` (LALR), built once per process and dialect on
+first use; the parser builds the formula as it reduces, so no step recurses on how
+deeply the formula nests. Two dialects differ only in how ``X`` reads:
 
 =========  ===============  ===========  =============
 dialect    ``X``            ``X[!]``     ``WX``
@@ -21,8 +22,9 @@ import re
 from functools import cache
 from pathlib import Path
 
-from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, VisitError
+from lark import Lark, Token, v_args
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
+from lark.visitors import Transformer_NonRecursive
 
 from lgts.errors import SpecSyntaxError, UnknownNameError
 from lgts.logic import formula as F
@@ -68,28 +70,14 @@ _TERMINAL_TEXT = {
 }
 
 
-@cache
-def _parser(start: str = "start") -> Lark:
-    return Lark(
-        grammar_path("ltlf.lark").read_text(encoding="utf-8"),
-        start=start,
-        parser="lalr",
-        # The basic lexer reads a keyword as a keyword everywhere; the contextual one
-        # would read "U" as an atom where no operator is expected.
-        lexer="basic",
-        propagate_positions=True,
-        maybe_placeholders=False,
-        # Lark keys its cache on the grammar text and the options (a single file, no
-        # imports), so an edited grammar is never read from a stale cache.
-        cache=True,
-    )
-
-
 @v_args(inline=True)
-class FormulaBuilder(Transformer):
+class FormulaBuilder(Transformer_NonRecursive):
     """Turn a parse tree of ``ltlf.lark`` into a :class:`~lgts.logic.formula.Formula`.
 
-    ``dialect`` decides what a bare ``X`` means. ``subgoals.lark`` reuses this class.
+    ``dialect`` decides what a bare ``X`` means. :func:`parse` runs it inside the LALR
+    parser, one call per reduction; ``subgoals.lark`` merges its methods into a tree
+    transformer. As a transformer of its own it works bottom-up with an explicit stack
+    (lark's ``Transformer_NonRecursive``), so trees of any depth transform.
     """
 
     def __init__(self, dialect: str = "default") -> None:
@@ -152,11 +140,52 @@ class FormulaBuilder(Transformer):
 
     def quoted_atom(self, token):  # noqa: D102
         text = str(token)[1:-1]
+        if not text:
+            raise _EmptyAtom(token)
         return F.Atom(re.sub(r"\\(.)", r"\1", text))
 
 
+class _EmptyAtom(Exception):
+    """A quoted atom ``""`` met while building (turned into a located syntax error)."""
+
+    def __init__(self, token: Token) -> None:
+        super().__init__(str(token))
+        self.token = token
+
+    def located(self, text: str, file: str) -> SpecSyntaxError:
+        """The syntax error at the atom's place in ``text`` (read from ``file``)."""
+        tok = self.token
+        return SpecSyntaxError(
+            "empty quoted atom (an atom name needs at least one character)", file=file,
+            line=tok.line, column=tok.column, token=str(tok),
+            context=_context(text, tok.start_pos),
+        )
+
+
+@cache
+def _parser(dialect: str = "default") -> Lark:
+    """The LALR parser of ``ltlf.lark`` that builds formulas of ``dialect`` as it reduces."""
+    return Lark(
+        grammar_path("ltlf.lark").read_text(encoding="utf-8"),
+        start="start",
+        parser="lalr",
+        # The basic lexer reads a keyword as a keyword everywhere; the contextual one
+        # would read "U" as an atom where no operator is expected.
+        lexer="basic",
+        maybe_placeholders=False,
+        # Each reduction calls the builder at once: no parse tree is built, and nothing
+        # recurses on the formula's depth (the LALR parser keeps its own stack).
+        transformer=FormulaBuilder(dialect),
+        # Lark keys its cache on the grammar text and the options (a single file, no
+        # imports), so an edited grammar is never read from a stale cache.
+        cache=True,
+    )
+
+
 def _expected(names) -> list[str]:
-    shown = {_TERMINAL_TEXT.get(name, name) for name in names if not name.startswith("__")}
+    # terminals imported into another grammar (subgoals.lark) carry an ``ltlf__`` prefix
+    bare = (name.removeprefix("ltlf__") for name in names)
+    shown = {_TERMINAL_TEXT.get(name, name) for name in bare if not name.startswith("__")}
     return sorted(shown)
 
 
@@ -253,13 +282,11 @@ def parse(text: str, dialect: str | None = None, *, file: str = "<string>") -> F
     declared, body = split_dialect(text, file)
     chosen = dialect or declared or "default"
     try:
-        tree = _parser().parse(body)
+        return _parser(chosen).parse(body)
     except UnexpectedInput as err:
         raise syntax_error(err, body, file) from None
-    try:
-        return FormulaBuilder(chosen).transform(tree)
-    except VisitError as err:  # re-raise what the transformer raised, not lark's wrapper
-        raise err.orig_exc from None
+    except _EmptyAtom as err:
+        raise err.located(body, file) from None
 
 
 def parse_file(path: str | os.PathLike[str], dialect: str | None = None) -> F.Formula:

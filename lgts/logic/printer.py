@@ -6,7 +6,7 @@ puts parentheses exactly where precedence and associativity need them.
 
 from __future__ import annotations
 
-from functools import singledispatch
+from functools import lru_cache
 
 from lgts.logic import formula as F
 
@@ -25,17 +25,33 @@ _BINARY = {
 }
 
 
-def _level(formula: F.Formula) -> int:
-    entry = _BINARY.get(type(formula))
-    if entry is not None:
-        return entry[1]
-    if isinstance(formula, F.UNARY):
-        return _UNARY
-    return _PRIMARY
+_LEVELS = {cls: entry[1] for cls, entry in _BINARY.items()} | {cls: _UNARY for cls in F.UNARY}
+
+# Per binary class: (the text between the operands, the same opening a parenthesis,
+# the level, whether the operator is right-associative).
+_INFIX = {cls: (f" {symbol} ", f" {symbol} (", level, assoc == "right")
+          for cls, (symbol, level, assoc) in _BINARY.items()}
+
+_CONSTANTS = {F.TrueF: "true", F.FalseF: "false", F.Last: "last", F.End: "end"}
+
+
+def _prefixes(dialect: str) -> dict[type, tuple[str, str]]:
+    """Per unary class: its text before an operand that binds tighter, and before ``(``."""
+    next_, weak_next = ("X[!]", "X") if dialect == "spot" else ("X", "WX")
+    symbols = {F.Not: "!", F.Next: next_, F.WeakNext: weak_next, F.Eventually: "F",
+               F.Always: "G"}
+    return {cls: (symbol if symbol == "!" else f"{symbol} ", f"{symbol}(")
+            for cls, symbol in symbols.items()}
+
+
+_PREFIXES = {"default": _prefixes("default"), "spot": _prefixes("spot")}
 
 
 def to_string(formula: F.Formula, dialect: str = "default") -> str:
     """Return the text of ``formula``.
+
+    The formula is walked with an explicit stack and the text joined once at the end,
+    so printing takes time linear in the length of the text at any nesting depth.
 
     Args:
         formula: the formula to print.
@@ -49,78 +65,73 @@ def to_string(formula: F.Formula, dialect: str = "default") -> str:
         >>> to_string(parse("X a & WX b"), dialect="spot")
         'X[!] a & X b'
     """
-    return _print(formula, dialect)
-
-
-def _wrap(text: str, needed: bool) -> str:
-    return f"({text})" if needed else text
-
-
-def _print(formula: F.Formula, dialect: str) -> str:
-    entry = _BINARY.get(type(formula))
-    if entry is not None:
-        symbol, level, assoc = entry
-        left = _print(formula.left, dialect)
-        right = _print(formula.right, dialect)
-        left_level, right_level = _level(formula.left), _level(formula.right)
-        if assoc == "left":
-            left = _wrap(left, left_level < level)
-            right = _wrap(right, right_level <= level)
+    if not isinstance(formula, F.Formula):
+        return _leaf(formula)  # raises TypeError naming what it got
+    prefixes = _PREFIXES["spot" if dialect == "spot" else "default"]
+    levels = _LEVELS
+    out: list[str] = []
+    write = out.append
+    # Pieces still to write, the next one last: a formula to print or text to copy.
+    stack: list[F.Formula | str] = [formula]
+    push, pop = stack.append, stack.pop
+    while stack:
+        item = pop()
+        kind = type(item)
+        if kind is str:
+            write(item)  # type: ignore[arg-type]
+            continue
+        infix = _INFIX.get(kind)
+        if infix is not None:
+            text, text_open, level, right_assoc = infix
+            left, right = item.left, item.right  # type: ignore[attr-defined]
+            # A left operand at the same level needs parentheses under a right-associative
+            # operator, a right operand under a left-associative one.
+            right_level = levels.get(type(right), _PRIMARY)
+            if right_level < level or (right_level == level and not right_assoc):
+                push(")")
+                push(right)
+                push(text_open)
+            else:
+                push(right)
+                push(text)
+            left_level = levels.get(type(left), _PRIMARY)
+            if left_level < level or (left_level == level and right_assoc):
+                push(")")
+                push(left)
+                push("(")
+            else:
+                push(left)
+            continue
+        prefix = prefixes.get(kind)
+        if prefix is not None:
+            arg = item.arg  # type: ignore[attr-defined]
+            if levels.get(type(arg), _PRIMARY) < _UNARY:
+                push(")")
+                push(arg)
+                push(prefix[1])
+            else:
+                push(arg)
+                push(prefix[0])
+        elif kind is F.Atom:
+            write(_atom_text(item.name))  # type: ignore[attr-defined]
         else:
-            left = _wrap(left, left_level <= level)
-            right = _wrap(right, right_level < level)
-        return f"{left} {symbol} {right}"
-    if isinstance(formula, F.UNARY):
-        symbol = _unary_symbol(formula, dialect)
-        arg = _print(formula.arg, dialect)
-        if _level(formula.arg) < _UNARY:
-            return f"{symbol}({arg})"
-        if symbol in ("!",):
-            return f"{symbol}{arg}"
-        return f"{symbol} {arg}"
-    return _leaf(formula)
+            write(_leaf(item))
+    return "".join(out)
 
 
-def _unary_symbol(formula: F.Formula, dialect: str) -> str:
-    if isinstance(formula, F.Not):
-        return "!"
-    if isinstance(formula, F.Next):
-        return "X[!]" if dialect == "spot" else "X"
-    if isinstance(formula, F.WeakNext):
-        return "X" if dialect == "spot" else "WX"
-    if isinstance(formula, F.Eventually):
-        return "F"
-    return "G"
-
-
-@singledispatch
-def _leaf(formula: F.Formula) -> str:
+def _leaf(formula: object) -> str:
+    text = _CONSTANTS.get(type(formula))
+    if text is not None:
+        return text
+    if isinstance(formula, F.Atom):
+        return _atom_text(formula.name)
     raise TypeError(f"cannot print {type(formula).__name__}: {formula!r}")
 
 
-@_leaf.register
-def _(formula: F.TrueF) -> str:
-    return "true"
-
-
-@_leaf.register
-def _(formula: F.FalseF) -> str:
-    return "false"
-
-
-@_leaf.register
-def _(formula: F.Last) -> str:
-    return "last"
-
-
-@_leaf.register
-def _(formula: F.End) -> str:
-    return "end"
-
-
-@_leaf.register
-def _(formula: F.Atom) -> str:
-    if F.is_bare_name(formula.name):
-        return formula.name
-    escaped = formula.name.replace("\\", "\\\\").replace('"', '\\"')
+@lru_cache(maxsize=4096)
+def _atom_text(name: str) -> str:
+    """An atom's name, quoted (with escapes) unless it reads as a bare atom."""
+    if F.is_bare_name(name):
+        return name
+    escaped = name.replace("\\", "\\\\").replace('"', '\\"')
     return f'"{escaped}"'

@@ -144,20 +144,79 @@ def evaluate(formula: F.Formula, item: Iterable[str | F.Atom]) -> bool:
         True
     """
     names = letter(item)
-    return _prop(formula, names)
+    try:
+        return _prop(formula, names, _SHALLOW)
+    except _TooDeep:
+        return _prop_deep(formula, names)
 
 
-def _prop(node: F.Formula, names: frozenset[str]) -> bool:
+#: Nesting that evaluate() walks by recursion (fast); deeper formulas use an explicit stack.
+_SHALLOW = 64
+
+
+class _TooDeep(Exception):
+    """The formula is nested deeper than the recursive evaluation goes."""
+
+
+def _prop(node: F.Formula, names: frozenset[str], budget: int) -> bool:
     if isinstance(node, F.Atom):
         return node.name in names
+    if not budget:
+        raise _TooDeep
     if isinstance(node, F.Not):
-        return not _prop(node.arg, names)
+        return not _prop(node.arg, names, budget - 1)
     if isinstance(node, F.And):
-        return _prop(node.left, names) and _prop(node.right, names)
+        return _prop(node.left, names, budget - 1) and _prop(node.right, names, budget - 1)
     if isinstance(node, F.Or):
-        return _prop(node.left, names) or _prop(node.right, names)
+        return _prop(node.left, names, budget - 1) or _prop(node.right, names, budget - 1)
     if isinstance(node, F.TrueF):
         return True
     if isinstance(node, F.FalseF):
         return False
     return holds(node, [names])
+
+
+# Continuations on the stack of _prop_deep: what to do once the left operand is known.
+_NOT, _AND, _OR, _EQUIV = range(4)
+
+
+def _prop_deep(root: F.Formula, names: frozenset[str]) -> bool:  # noqa: C901
+    """Evaluate on one letter with an explicit stack; ``&``, ``|``, ``->`` short-circuit."""
+    values: list[bool] = []
+    # Formulas to evaluate, and (continuation, right operand) pairs.
+    stack: list[F.Formula | tuple[int, F.Formula | None]] = [root]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, tuple):
+            kind, right = node
+            if kind == _NOT:
+                values[-1] = not values[-1]
+            elif kind == _EQUIV:  # both operands are known
+                values.append(values.pop() == values.pop())
+            elif values[-1] != (kind == _OR):  # true & r, false | r: r decides
+                values.pop()
+                stack.append(right)  # type: ignore[arg-type]
+            # else false & r, true | r: the left operand is the value
+        elif isinstance(node, F.Atom):
+            values.append(node.name in names)
+        elif isinstance(node, F.Not):
+            stack.append((_NOT, None))
+            stack.append(node.arg)
+        elif isinstance(node, (F.And, F.Or)):
+            stack.append((_AND if isinstance(node, F.And) else _OR, node.right))
+            stack.append(node.left)
+        elif isinstance(node, F.Implies):  # !left | right
+            stack.append((_OR, node.right))
+            stack.append((_NOT, None))
+            stack.append(node.left)
+        elif isinstance(node, F.Equiv):
+            stack.append((_EQUIV, None))
+            stack.append(node.right)
+            stack.append(node.left)
+        elif isinstance(node, F.TrueF):
+            values.append(True)
+        elif isinstance(node, F.FalseF):
+            values.append(False)
+        else:  # a temporal operator: read on the one-letter trace
+            values.append(bool(positions(node, [names]) & 1))
+    return values[0]

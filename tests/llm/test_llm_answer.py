@@ -188,3 +188,13 @@ def test_renderings_read_back(paths, style, join, arrow, quote, marker):
     assert read.problems == []
     got = [[[to_string(lit) for lit in state] for state in p.states] for p in read.paths]
     assert got == paths
+
+
+def test_deeply_negated_state_reads_without_recursion():
+    from lgts.logic import formula as F
+
+    state = read_state("!" * 3000 + "a")
+    depth, node = 0, state[0]
+    while isinstance(node, F.Not):
+        depth, node = depth + 1, node.arg
+    assert depth == 3000 and node == F.Atom("a")

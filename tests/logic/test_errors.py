@@ -75,3 +75,11 @@ def test_keywords_never_read_as_atoms():
     for text in ("a & U", "F G", "U b", "a | X"):
         with pytest.raises(SpecSyntaxError):
             parse(text)
+
+
+def test_empty_quoted_atom_is_a_located_syntax_error():
+    with pytest.raises(SpecSyntaxError) as info:
+        parse('F(a &\n  "" )', file="spec.ltlf")
+    err = info.value
+    assert (err.line, err.column) == (2, 3)
+    assert "empty quoted atom" in str(err) and str(err).startswith("spec.ltlf:2:3:")
