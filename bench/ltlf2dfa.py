@@ -12,9 +12,11 @@ Measured side by side in one run, on the same machine:
   folder, so runs are serial), parse excluded.
 
 Families: ``F(a1 & F(a2 & ... F(ak)))``, ``F(a1) & ... & F(ak)``, ``G(!lava) &`` each of
-those, and the shared corpus (Spot dialect; median of native / bare MONA over the files
-both finish). Every measurement has a time limit; wall-clock seconds are reported, with
-CPU seconds alongside (the machine is shared, so wall time is noisy).
+those, the right-nested chains ``p1 U (p2 U (... U pk))`` (the corpus' Uright pattern,
+longer) and ``p1 R (p2 R (... R pk))``, and the shared corpus (Spot dialect; median of
+native / bare MONA over the files both finish). Every measurement has a time limit;
+wall-clock seconds are reported, with CPU seconds alongside (the machine is shared, so
+wall time is noisy).
 
     .venv/bin/python bench/ltlf2dfa.py --quick          # about 10 minutes on 2 cores
     .venv/bin/python bench/ltlf2dfa.py --limit 60       # the full sweep
@@ -52,6 +54,9 @@ ANCHORS = {
 }
 #: MONA needs tens of GiB on the nested family from here on: not run.
 MONA_NESTED_MAX = 17
+#: The chains: MONA and ltlf2dfa are run up to these k.
+CHAIN_MONA_MAX = 20
+CHAIN_LTLF2DFA_MAX = 10
 MONA_MEMORY_MB = 8192
 
 
@@ -69,6 +74,16 @@ def conj(k: int) -> str:
 
 def lava(text: str) -> str:
     return f"G(!lava) & {text}"
+
+
+def chain(op: str):
+    """``p1 op (p2 op (... op pk))`` for each k."""
+    def make(k: int) -> str:
+        text = f"p{k}"
+        for i in range(k - 1, 0, -1):
+            text = f"p{i} {op} ({text})"
+        return text
+    return make
 
 
 # -- measurements ---------------------------------------------------------------------------
@@ -238,7 +253,7 @@ def have_ltlf2dfa() -> bool:
 
 # -- the sweep ------------------------------------------------------------------------------
 def measure_family(name: str, make, ks, args, worker: NativeWorker, ltlf2dfa_max: int,
-                   nested_family: bool) -> list[Row]:
+                   mona_max: int | None) -> list[Row]:
     from lgts.automata.mona import mona_program
     from lgts.logic import parse
 
@@ -247,7 +262,7 @@ def measure_family(name: str, make, ks, args, worker: NativeWorker, ltlf2dfa_max
         text = make(k)
         row = Row(name, k)
         row.results["native"] = worker.run(text, "default", args.limit)
-        if nested_family and k > MONA_NESTED_MAX:
+        if mona_max is not None and k > mona_max:
             row.results["mona(lgts)"] = Result(note="skip")
             row.results["mona(ltlf2dfa)"] = Result(note="skip")
         else:
@@ -317,7 +332,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="take every N-th corpus file (default 1; 8 with --quick)")
     parser.add_argument("--no-ltlf2dfa", dest="ltlf2dfa", action="store_false",
                         help="do not run ltlf2dfa's to_dfa")
-    parser.add_argument("--only", default="nested,conj,lava+nested,lava+conj,corpus",
+    parser.add_argument("--only",
+                        default="nested,conj,lava+nested,lava+conj,corpus,uright,rright",
                         help="comma-separated parts to run (default: all)")
     parser.add_argument("--serve-native", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -351,22 +367,32 @@ def main(argv: list[str] | None = None) -> int:
         print("\n" + HEADER)
         rows = []
         if "nested" in only:
-            rows += measure_family("nested", nested, nested_ks, args, worker, 16, True)
+            rows += measure_family("nested", nested, nested_ks, args, worker, 16,
+                                   MONA_NESTED_MAX)
         if "conj" in only:
             rows += measure_family("conj", conj, conj_ks, args, worker, 6 if quick else 8,
-                                   False)
+                                   None)
         lava_nested = [8, 16, 32, 64] if quick else nested_ks
         lava_conj = [4, 8, 10, 12] if quick else conj_ks
         if "lava+nested" in only:
             rows += measure_family("lava+nested", lambda k: lava(nested(k)), lava_nested, args,
-                                   worker, 12 if quick else 16, True)
+                                   worker, 12 if quick else 16, MONA_NESTED_MAX)
         if "lava+conj" in only:
             rows += measure_family("lava+conj", lambda k: lava(conj(k)), lava_conj, args,
-                                   worker, 4 if quick else 8, False)
+                                   worker, 4 if quick else 8, None)
         corpus = []
         if "corpus" in only and CORPUS.is_dir():
             files = sorted(CORPUS.rglob("*.ltlf"))[::every]
             corpus = measure_corpus(files, args, worker)
+        # The chains run last, in a fresh worker: the BDD levels of atoms are fixed when
+        # a process first meets them, so the corpus' p1, p2, ... would otherwise set them.
+        chain_ks = [10, 20, 30, 40, 60, 80] if quick else list(range(10, 101, 10))
+        for op in "UR":
+            name = f"{op.lower()}right"
+            if name in only:
+                worker.close()
+                rows += measure_family(name, chain(op), chain_ks, args, worker,
+                                       CHAIN_LTLF2DFA_MAX, CHAIN_MONA_MAX)
     finally:
         worker.close()
 
@@ -380,11 +406,11 @@ def main(argv: list[str] | None = None) -> int:
     def find(family: str, k: int) -> Row | None:
         return next((r for r in rows if r.family == family and r.k == k), None)
 
-    for k, bound in ((20, 1.0), (64, 10.0)):
-        row = find("nested", k)
+    for family, k, bound in (("nested", 20, 1.0), ("nested", 64, 10.0), ("uright", 40, 1.0)):
+        row = find(family, k)
         wall = row.results["native"].wall if row else None
         shown = "not run" if wall is None else f"{wall:.3f} s"
-        target(f"native nested k={k} under {bound:g} s ({shown})",
+        target(f"native {family} k={k} under {bound:g} s ({shown})",
                None if wall is None else wall < bound)
     worst = []
     for row in rows:

@@ -12,7 +12,10 @@ variables::
     step(f R g) = step(g) & (step(f) | W(f R g))
 
 A DFA state is a positive Boolean function over obligation variables (a BDD, so
-states are canonical). Reading a letter substitutes each obligation variable by the
+states are canonical), taken modulo the valid implications between obligations that a
+syntactic check finds (``S(g)`` implies ``S(f U g)``, ...); steps are kept modulo them
+too, or the chain ``p1 U (p2 U ... U pk)`` would have a step of 2^k BDD nodes.
+Reading a letter substitutes each obligation variable by the
 step of its formula; with the atoms ordered above the obligation variables, the nodes
 where the resulting BDD leaves the atom levels are exactly the successor states and
 the paths above them are the guards. A state accepts the end of the trace when it is
@@ -59,7 +62,8 @@ class _Translator:
         self.weak_vars: list[str] = []
         self.deadline = deadline
         self._literals: list[tuple[Function, Function]] = []  # per atom level: (~x, x)
-        self.constraint: Function | None = None  # valid implications between obligations
+        self._chains: dict[tuple[int, int], list[int]] = {}  # (node, kind) -> operands
+        self.constraint: Function | None = None  # the valuations suffixes can give
 
     # -- negation normal form, hash-consed ------------------------------------------
     def _intern(self, key: tuple[Any, ...]) -> int:
@@ -208,8 +212,14 @@ class _Translator:
                 continue
             key = self.nodes[node]
             kind = key[0]
-            deps = [c for c in key[1:] if isinstance(c, int)] if kind in (
-                _AND, _OR, _U, _R) else []
+            if kind in (_AND, _OR):
+                deps = [key[1], key[2]]
+            elif kind == _U:
+                deps = self._operands(key[1], _AND) + self._operands(key[2], _OR)
+            elif kind == _R:
+                deps = self._operands(key[1], _OR) + self._operands(key[2], _AND)
+            else:
+                deps = []
             if not ready and any(d not in self.steps for d in deps):
                 stack.append((node, True))
                 stack.extend((d, False) for d in deps if d not in self.steps)
@@ -228,18 +238,65 @@ class _Translator:
             return mgr.atom(key[1])
         if kind == _NATOM:
             return ~mgr.atom(key[1])
-        if kind == _AND:
-            return self.steps[key[1]] & self.steps[key[2]]
-        if kind == _OR:
-            return self.steps[key[1]] | self.steps[key[2]]
         if kind == _X:
             return self._obligation(key[1], True)
         if kind == _WX:
             return self._obligation(key[1], False)
-        if kind == _U:
-            return self.steps[key[2]] | (self.steps[key[1]] & self._obligation(node, True))
-        # _R
-        return self.steps[key[2]] & (self.steps[key[1]] | self._obligation(node, False))
+        if kind == _AND:
+            return self._reduce(self.steps[key[1]] & self.steps[key[2]])
+        if kind == _OR:
+            return self._reduce(self.steps[key[1]] | self.steps[key[2]])
+        if kind == _U:  # step(b) | step(a) & S(a U b), the obligation folded in first
+            return self._fold(self._fold(self._obligation(node, True), key[1], _AND),
+                              key[2], _OR)
+        # _R: step(b) & (step(a) | W(a R b))
+        return self._fold(self._fold(self._obligation(node, False), key[1], _OR),
+                          key[2], _AND)
+
+    def _reduce(self, u: Function) -> Function:
+        """``u`` modulo the constraint (its canonical form on the valuations it keeps).
+
+        Steps are kept reduced, as states are: step(p1 U (p2 U ... U pk)) is the
+        disjunction of the pi & S(pi U ...), with 2^k nodes when the atoms sit above the
+        obligations (each set of true atoms leaves another disjunction of obligations);
+        with S(pi U ...) => S(p(i-1) U ...) the disjunction is its first obligation, and
+        the reduced step has about k^2 / 2 nodes (the atoms are declared innermost first).
+        Operands are reduced already, so no intermediate result is larger than a
+        reduced one.
+        """
+        constraint = self.constraint
+        return u if constraint is None else u & constraint
+
+    def _operands(self, node: int, kind: int) -> list[int]:
+        """The operands of the chain of ``kind`` (``_AND`` or ``_OR``) at ``node``."""
+        found = self._chains.get((node, kind))
+        if found is None:
+            found = []
+            stack = [node]
+            while stack:
+                item = stack.pop()
+                key = self.nodes[item]
+                if key[0] == kind:
+                    stack.append(key[2])
+                    stack.append(key[1])
+                else:
+                    found.append(item)
+            self._chains[(node, kind)] = found
+        return found
+
+    def _fold(self, result: Function, node: int, kind: int) -> Function:
+        """``result`` and (``_AND``) or or (``_OR``) the steps of the chain at ``node``.
+
+        One operand at a time, reduced after each: with the obligation of the Until or
+        Release first, ``F(G a1 | ... | G ak)`` folds ``S(F ...) | a1 & W(G a1) | ...``,
+        whose every prefix is reduced to a few nodes (``W(G ai)`` implies
+        ``S(F ...)`` on non-empty suffixes), where the step of the disjunction alone
+        would have 2^k.
+        """
+        for operand in self._operands(node, kind):
+            step = self.steps[operand]
+            result = self._reduce(result & step if kind == _AND else result | step)
+        return result
 
     # -- exploration ---------------------------------------------------------------------
     def successors(self, state: Function) -> list[tuple[Function, Function]]:
@@ -335,17 +392,31 @@ class _Translator:
         def imp(x: int, y: int) -> bool:
             return self._implies(x, y, memo, depth)
 
+        # Chains of one connective count as one level (a long disjunction is not deep).
         if kb[0] == _AND:
-            return imp(a, kb[1]) and imp(a, kb[2])
+            for c in self._operands(b, _AND):
+                if not imp(a, c):
+                    return False
+            return True
         if ka[0] == _OR:
-            return imp(ka[1], b) and imp(ka[2], b)
-        if ka[0] == _AND and (imp(ka[1], b) or imp(ka[2], b)):
+            for c in self._operands(a, _OR):
+                if not imp(c, b):
+                    return False
             return True
-        if kb[0] == _OR and (imp(a, kb[1]) or imp(a, kb[2])):
-            return True
+        if ka[0] == _AND:
+            for c in self._operands(a, _AND):
+                if imp(c, b):
+                    return True
+        if kb[0] == _OR:
+            for c in self._operands(b, _OR):
+                if imp(a, c):
+                    return True
         if kb[0] == _U:  # g => f U g; U is monotone in both arguments
             if imp(a, kb[2]) or ka[0] == _U and imp(ka[1], kb[1]) and imp(ka[2], kb[2]):
                 return True
+        # f U g => f | g (with f = true, as in F g, this needs b valid: checked before)
+        if ka[0] == _U and ka[1] != self.true and imp(ka[1], b) and imp(ka[2], b):
+            return True
         if ka[0] == _R:  # f R g => g; R is monotone in both arguments
             if imp(ka[2], b) or kb[0] == _R and imp(ka[1], kb[1]) and imp(ka[2], kb[2]):
                 return True
@@ -355,32 +426,69 @@ class _Translator:
             return imp(ka[1], kb[1])
         return False
 
-    def _constraint(self, root: int) -> Function:
-        """The valid implications between obligation variables, as one BDD.
+    def _declare(self, root: int) -> None:
+        """Create every obligation variable reachable from ``root``, without any step.
 
-        A state is a Boolean function of obligations, and two functions that agree on
-        every valuation the implications allow accept the same suffixes. Keying states
-        by ``state & constraint`` merges them: ``S(p1 U (p2 U q)) | S(p2 U q)`` is the
-        state ``S(p1 U (p2 U q))``. The trace's end (strong false, weak true) satisfies
-        every implication kept, so acceptance is unchanged.
+        Variables are numbered in the order the steps would create them (children first),
+        so that the steps themselves can be built once the constraint is known; the
+        variable of the initial state comes last, and the strong and the weak variable
+        of one formula are neighbours (the constraint makes them equal).
         """
-        for node in self._reachable(root):  # create every obligation variable now
-            self.step(node)
-        variables = list(self.obligations.items())
-        constraint = self.mgr.true
-        if len(variables) > _IMPLICATION_VARS:
-            return constraint
-        memo: dict[tuple[int, int], bool] = {}
+        keys: dict[tuple[int, bool], None] = {}
+        for node in self._reachable(root):
+            key = self.nodes[node]
+            kind = key[0]
+            if kind in (_U, _R):
+                keys[(node, kind == _U)] = None
+            elif kind in (_X, _WX):
+                keys[(key[1], kind == _X)] = None
+        keys[(root, True)] = None
+        for node, strong in keys:
+            self._obligation(node, strong)
+            if (node, not strong) in keys:
+                self._obligation(node, not strong)
+
+    def _constraint(self, root: int) -> Function:
+        """The valuations of the obligation variables that a suffix can give, as one BDD.
+
+        The suffix ``u`` that follows a position gives ``S(g)`` the value "u is not empty
+        and satisfies g" and ``W(g)`` "u is empty or satisfies g". So the empty suffix
+        gives every strong variable false and every weak one true, and a non-empty one
+        gives ``S(g)`` and ``W(g)`` the same value, which respects every implication
+        between the formulas. A state is a Boolean function of obligations, and two
+        functions that agree on these valuations accept the same suffixes: keying states
+        by ``state & constraint`` merges them. ``S(p1 U (p2 U q)) | S(p2 U q)`` is the
+        state ``S(p1 U (p2 U q))``; ``S(F(G a | G b)) | W(G a)`` and
+        ``S(F(G a | G b)) | W(G b)`` are one state (G a implies the F, and both accept
+        the empty suffix). The empty suffix's valuation is kept, so acceptance (the
+        state's value on it) is unchanged.
+        """
+        self._declare(root)
         bdd = self.bdd
-        for (n1, strong1), v1 in variables:
-            for (n2, strong2), v2 in variables:
-                # strong(n1) => strong/weak(n2) and weak(n1) => weak(n2) when n1 => n2;
-                # a weak obligation never implies a strong one (the trace may end).
-                if v1 == v2 or (strong2 and not strong1):
-                    continue
-                if self._implies(n1, n2, memo, 0):
-                    constraint = constraint & (~bdd.var(v1) | bdd.var(v2))
-        return constraint
+        variables = list(self.obligations.items())
+        if len(variables) > _IMPLICATION_VARS:
+            return self.mgr.true
+        by_node: dict[int, list[Function]] = {}
+        for (node, _), var in variables:
+            by_node.setdefault(node, []).append(bdd.var(var))
+        empty = self.mgr.true  # the empty suffix
+        for (_, strong), var in variables:
+            empty = empty & (~bdd.var(var) if strong else bdd.var(var))
+        rest = self.mgr.true  # non-empty suffixes
+        for node, (first, *others) in by_node.items():
+            for other in others:
+                rest = rest & first.equiv(other)
+            if node == self.true:
+                rest = rest & first
+            elif node == self.false:
+                rest = rest & ~first
+        memo: dict[tuple[int, int], bool] = {}
+        nodes = [n for n in by_node if n not in (self.true, self.false)]
+        for n1 in nodes:
+            for n2 in nodes:
+                if n1 != n2 and self._implies(n1, n2, memo, 0):
+                    rest = rest & (~by_node[n1][0] | by_node[n2][0])
+        return rest | empty
 
     def translate(self, formula: F.Formula) -> Automaton:
         root = self.nnf(formula)
