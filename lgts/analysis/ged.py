@@ -768,10 +768,30 @@ def label_classes(g1: SubgoalGraph, g2: SubgoalGraph) -> tuple[list[int], list[i
 
 def label_costs(g1: SubgoalGraph, g2: SubgoalGraph) -> list[list[int]]:
     """Substitution costs: 0 for equivalent labels, 1 otherwise; the start pair costs 0."""
-    classes1, classes2 = label_classes(g1, g2)
+    return _costs(*label_classes(g1, g2), index_graphs(g1, g2)[2])
+
+
+def _costs(
+    classes1: Sequence[int], classes2: Sequence[int], forced: Sequence[tuple[int, int]]
+) -> list[list[int]]:
     costs = [[0 if a == b else 1 for b in classes2] for a in classes1]
-    costs[g1.nodes.index(g1.start)][g2.nodes.index(g2.start)] = 0
+    for i, k in forced:
+        costs[i][k] = 0
     return costs
+
+
+def index_graphs(
+    g1: SubgoalGraph, g2: SubgoalGraph
+) -> tuple[list[tuple[int, int]], list[tuple[int, int]], list[tuple[int, int]]]:
+    """Both graphs on node indices (their order in ``nodes``): edges1, edges2, forced pairs.
+
+    The forced pair matches the two start nodes.
+    """
+    index1 = {name: i for i, name in enumerate(g1.nodes)}
+    index2 = {name: k for k, name in enumerate(g2.nodes)}
+    edges1 = [(index1[s], index1[d]) for s, d in g1.edges]
+    edges2 = [(index2[s], index2[d]) for s, d in g2.edges]
+    return edges1, edges2, [(index1[g1.start], index2[g2.start])]
 
 
 METHODS = ("auto", "search", "ilp")
@@ -821,14 +841,9 @@ def graph_edit_distance(
         raise ValueError(f"timeout must be positive, got {timeout!r}")
     started = time.perf_counter()
     n1, n2 = g1.nodes, g2.nodes
-    index1 = {name: i for i, name in enumerate(n1)}
-    index2 = {name: k for k, name in enumerate(n2)}
-    edges1 = [(index1[s], index1[d]) for s, d in g1.edges]
-    edges2 = [(index2[s], index2[d]) for s, d in g2.edges]
-    forced = [(index1[g1.start], index2[g2.start])]
+    edges1, edges2, forced = index_graphs(g1, g2)
     classes1, classes2 = label_classes(g1, g2)
-    costs = [[0 if a == b else 1 for b in classes2] for a in classes1]
-    costs[forced[0][0]][forced[0][1]] = 0
+    costs = _costs(classes1, classes2, forced)
     solution = None
     small = max(len(n1), len(n2)) <= SEARCH_MAX_NODES
     if method == "search" or (method == "auto" and small):

@@ -181,19 +181,13 @@ def test_worker_general_costs():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_heuristic_path_is_an_upper_bound_with_its_own_cost(seed):
-    from lgts.analysis.ged import _heuristic_path, _path_cost, label_classes
+    from lgts.analysis.ged import _heuristic_path, _path_cost, index_graphs, label_costs
 
     rng = random.Random(200 + seed)
     g1 = random_dag(rng, 8, 14, "u")
     g2 = random_dag(rng, 7, 12, "v")
-    index1 = {n: i for i, n in enumerate(g1.nodes)}
-    index2 = {n: k for k, n in enumerate(g2.nodes)}
-    edges1 = [(index1[s], index1[d]) for s, d in g1.edges]
-    edges2 = [(index2[s], index2[d]) for s, d in g2.edges]
-    classes1, classes2 = label_classes(g1, g2)
-    cost = [[0 if a == b else 1 for b in classes2] for a in classes1]
-    forced = [(index1[g1.start], index2[g2.start])]
-    cost[forced[0][0]][forced[0][1]] = 0
+    edges1, edges2, forced = index_graphs(g1, g2)
+    cost = label_costs(g1, g2)
     value, mapping = _heuristic_path(8, edges1, 7, edges2, cost, forced, (1, 1, 1, 1))
     assert mapping[forced[0][0]] == forced[0][1]
     assert value == _path_cost(mapping, 7, edges1, set(edges2), len(edges2), cost, (1, 1, 1, 1))
@@ -234,19 +228,15 @@ def test_local_search_prices_moves_right_under_general_costs(seed):
 
 
 def test_heuristic_path_is_mostly_optimal_on_10_node_pairs():
-    from lgts.analysis.ged import _heuristic_path, label_costs
+    from lgts.analysis.ged import _heuristic_path, index_graphs, label_costs
 
     hits = 0
     for seed in range(10):
         rng = random.Random(400 + seed)
         g1 = random_dag(rng, 10, 20, "u")
         g2 = random_dag(rng, 10, 20, "v")
-        index1 = {n: i for i, n in enumerate(g1.nodes)}
-        index2 = {n: k for k, n in enumerate(g2.nodes)}
-        edges1 = [(index1[s], index1[d]) for s, d in g1.edges]
-        edges2 = [(index2[s], index2[d]) for s, d in g2.edges]
+        edges1, edges2, forced = index_graphs(g1, g2)
         cost = label_costs(g1, g2)
-        forced = [(index1[g1.start], index2[g2.start])]
         value, _ = _heuristic_path(10, edges1, 10, edges2, cost, forced, (1, 1, 1, 1))
         exact = graph_edit_distance(g1, g2)
         assert exact.exact and value >= exact.value
