@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from lgts.cli.simulate import load_graph
+from lgts.loading import load_graph
 from lgts.curriculum import STRATEGIES, Teacher, TeacherConfig, load_student
 from lgts.resources import specs_dir
 
@@ -31,7 +31,7 @@ def main() -> None:
     parser.add_argument("--budget", type=int, default=10_000_000)
     args = parser.parse_args()
 
-    graph, _ = load_graph(args.graph)
+    graph = load_graph(args.graph).graph
     rows = {}
     for name in STRATEGIES:
         interactions, steps, converged, wall = [], [], 0, 0.0

@@ -20,6 +20,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from lgts.errors import InputError
 from lgts.logic import formula as F
 from lgts.logic.printer import to_string
 
@@ -171,6 +172,7 @@ def compare(
     *,
     paths: Sequence[Sequence[F.Formula | str]] | None = None,
     start_label: F.Formula | None = None,
+    goal_label: F.Formula | None = None,
     oracle_dfa: Automaton | None = None,
     ged_timeout: float | None = None,
 ) -> Comparison:
@@ -183,6 +185,8 @@ def compare(
             ``llm``.
         start_label: the oracle graph's start label (the domain's start state); by
             default the LLM graph's start label.
+        goal_label: the task's goal (the domain's), conjoined with the oracle graph's
+            goal label; by default the LLM graph's goal label.
         oracle_dfa: the oracle's DFA when already built; by default ``to_dfa(oracle)``.
         ged_timeout: time limit of the edit distance, in seconds.
 
@@ -203,7 +207,14 @@ def compare(
 
     dfa = oracle_dfa if oracle_dfa is not None else to_dfa(oracle)
     label = start_label if start_label is not None else llm.labels[llm.start]
-    oracle_graph = SubgoalGraph.from_automaton(dfa, start_label=label)
+    goal = goal_label if goal_label is not None else llm.labels[llm.goal]
+    try:
+        oracle_graph = SubgoalGraph.from_automaton(dfa, start_label=label, goal_label=goal)
+    except InputError:
+        if goal_label is not None:
+            raise
+        # the LLM's goal contradicts the oracle's: compare with the oracle's own goal
+        oracle_graph = SubgoalGraph.from_automaton(dfa, start_label=label)
     keys_llm = _endpoint_keys(llm)
     keys_oracle = _endpoint_keys(oracle_graph)
     oracle_edge_keys = {(keys_oracle[s], keys_oracle[d]) for s, d in oracle_graph.edges}

@@ -10,6 +10,9 @@ from typing import TYPE_CHECKING
 from lgts.io import atomic_write
 
 if TYPE_CHECKING:
+    from typing import TextIO
+
+    from lgts.graphs.subgoal import SubgoalGraph
     from lgts.logic import Formula
 
 
@@ -28,6 +31,32 @@ def write_output(text: str | bytes, path: str | None) -> None:
 #: recursion limit in a step that recurses on its structure (or on the atoms of one
 #: guard); a RecursionError on a smaller formula is a bug and is not masked.
 DEEP = 100
+
+
+def warn_graph(graph: SubgoalGraph, *, notes: bool = False, file: TextIO | None = None) -> int:
+    """Warn on standard error about every edge of ``graph`` that can never succeed.
+
+    Args:
+        graph: the sub-goal graph.
+        notes: also list the pairs of successors for which one letter counts for
+            neither edge or for both (:meth:`SubgoalGraph.ambiguous_successors`).
+        file: where to write (default standard error).
+
+    Returns:
+        The number of edges that can never succeed.
+    """
+    from lgts.logic.printer import to_string
+
+    out = sys.stderr if file is None else file
+    empty = graph.empty_edges()
+    for src, dst in empty:
+        print(f"warning: edge {src} -> {dst} can never succeed: its task "
+              f"{to_string(graph.edge_task(src, dst))} is unsatisfiable", file=out)
+    if notes:
+        for problem in graph.problems():
+            if problem.startswith("successors "):
+                print(f"note: {problem}", file=out)
+    return len(empty)
 
 
 @contextmanager

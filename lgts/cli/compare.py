@@ -39,7 +39,7 @@ def _run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from lgts.analysis.compare import compare
-    from lgts.cli._common import nesting_guard, write_output
+    from lgts.cli._common import nesting_guard, warn_graph, write_output
     from lgts.cli.graph import load_llm_graph
     from lgts.errors import InputError
     from lgts.logic import parse_file
@@ -55,6 +55,8 @@ def _run(args: argparse.Namespace) -> int:
     with nesting_guard(str(oracle_path), spec, step="compare"):
         result = compare(llm_graph, spec, paths=record.paths, start_label=start,
                          ged_timeout=args.ged_timeout)
+    warn_graph(result.llm)
+    warn_graph(result.oracle)
     if args.json:
         write_output(json.dumps(result.to_json(), indent=2), None)
     else:

@@ -43,7 +43,7 @@ def register(sub: Any) -> None:
 def _run(args: argparse.Namespace) -> int:
     import json
 
-    from lgts.cli._common import write_output
+    from lgts.cli._common import warn_graph, write_output
 
     fmt = args.format
     if fmt is None:
@@ -54,6 +54,7 @@ def _run(args: argparse.Namespace) -> int:
         graph, _, _ = load_llm_graph(path, args.domain)
     else:
         graph, _ = load_spec_graph(path, args.domain)
+    warn_graph(graph, notes=True)
     if fmt == "json":
         write_output(json.dumps(graph.to_json(), indent=2), args.output)
     elif fmt == "png":
@@ -70,53 +71,35 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def resolve_domain(arg: str | None, fallback: str | Path | None) -> Domain | None:
-    """The domain named by ``--domain``, else by ``fallback`` (a name or a path), else None."""
-    from lgts.domain import load_domain
+    """The domain named by ``--domain``, else by ``fallback``, else None."""
+    from lgts.loading import resolve_domain as _resolve
 
-    if arg is not None:
-        return load_domain(arg)
-    if fallback is not None:
-        return load_domain(fallback)
-    return None
+    return _resolve(arg, fallback)
 
 
 def load_llm_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, Any, Domain | None]:
     """The sub-goal graph of an llm.json file, the record, and the domain used.
 
-    The domain is ``domain_arg`` when given, else the record's ``domain`` key (resolved
-    by :func:`lgts.llm.load_llm_json`: a ``domain.toml`` beside the file, a shipped
-    domain, a relative path); a ``domain`` key that resolves to nothing is an error.
+    :func:`lgts.loading.load_llm_graph`, with deep nesting turned into a clean error.
     """
     from lgts.cli._common import nesting_guard
-    from lgts.llm.record import load_llm_json
+    from lgts.loading import load_llm_graph as _load
 
-    if not path.is_file():
-        raise FileNotFoundError(2, "no such file", str(path))
-    domain = resolve_domain(domain_arg, None)
     with nesting_guard(str(path), step="read"):
-        record = load_llm_json(path, domain=domain)
-        if domain is None:
-            domain = record.checked_domain
-        if domain is None and record.domain:
-            domain = resolve_domain(None, record.domain)  # unknown name: did-you-mean error
-        return record.graph(domain), record, domain
+        loaded = _load(path, domain_arg)
+    return loaded.graph, loaded.record, loaded.domain
 
 
 def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, Any]:
     """The oracle graph of an LTLf spec file, and the spec formula.
 
-    The start node is labelled by the domain's start state; the domain is
-    ``domain_arg`` when given, else the ``domain.toml`` next to the spec, if any.
+    :func:`lgts.loading.load_spec_graph`, with deep nesting turned into a clean error.
     """
-    from lgts.automata import to_dfa
     from lgts.cli._common import nesting_guard
-    from lgts.graphs.subgoal import SubgoalGraph
+    from lgts.loading import load_spec_graph as _load
     from lgts.logic import parse_file
 
     spec = parse_file(path)
-    sibling = path.parent / "domain.toml"
-    domain = resolve_domain(domain_arg, sibling if sibling.is_file() else None)
-    start = domain.start if domain is not None else None
     with nesting_guard(str(path), spec, step="build an oracle graph from"):
-        graph = SubgoalGraph.from_automaton(to_dfa(spec), start_label=start, source=str(path))
-    return graph, spec
+        loaded = _load(path, domain_arg)
+    return loaded.graph, loaded.spec

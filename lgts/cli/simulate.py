@@ -10,9 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-#: the default budget of ``lgts simulate`` (interactions); a run without one never
-#: ends when every path to the goal has an infeasible edge
-DEFAULT_BUDGET = 10_000_000
+from lgts.curriculum.config import DEFAULT_BUDGET
 
 
 def register(sub: Any) -> None:
@@ -78,11 +76,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def load_graph(path: str, domain: str | None = None) -> tuple[Any, str]:
-    """The sub-goal graph in ``path`` and the approach it stands for.
+    """The sub-goal graph in ``path`` and the approach it stands for (``lgts``/``agts``).
 
-    A ``.json`` file is an ``llm.json`` proposal (LgTS: the union of its paths); any
-    other file is an LTLf spec (AgTS: the oracle graph of its DFA). Both are read as
-    ``lgts graph`` reads them, with the same ``--domain`` rule.
+    Read as ``lgts graph`` reads it (:func:`lgts.loading.load_graph`), deep nesting
+    turned into a clean error.
     """
     from pathlib import Path
 

@@ -27,7 +27,7 @@ _RUN_FLAGS = {
 
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
-    from lgts.cli.simulate import DEFAULT_BUDGET
+    from lgts.curriculum.config import DEFAULT_BUDGET
 
     p = sub.add_parser(
         "train",
@@ -119,6 +119,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _create(args: argparse.Namespace) -> tuple[Any, Path]:
+    from lgts.cli._common import warn_graph
     from lgts.errors import InputError
     from lgts.rl.rundir import DEFAULT_BUDGET, RunConfig, load_graph
 
@@ -130,6 +131,7 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
 
     lgts.envs.make(args.env).close()  # an unknown id fails here, with did-you-mean
     graph, approach = load_graph(args.graph, args.domain)
+    warn_graph(graph)
     approach = args.approach or approach
     settings: dict[str, Any] = {
         "env": args.env, "graph": args.graph, "approach": approach, "domain": args.domain,

@@ -11,55 +11,39 @@
 
 from __future__ import annotations
 
-from lgts.curriculum.config import TeacherConfig
-from lgts.curriculum.edges import edge_name, resolve_edge
-from lgts.curriculum.result import (
-    STATUSES,
-    CurriculumResult,
-    CurvePoint,
-    EdgeRecord,
-    curve_rows,
-    result_dict,
-)
-from lgts.curriculum.strategies import (
-    STRATEGIES,
-    UCB1,
-    EpsilonGreedy,
-    LearningProgress,
-    TeacherStrategy,
-    ThompsonSampling,
-    make_strategy,
-)
-from lgts.curriculum.student import Edge, Student, StudentReport, paper_return
-from lgts.curriculum.synthetic import SyntheticPolicy, SyntheticStudent, load_student
-from lgts.curriculum.teacher import STATE_FORMAT, Teacher, TeacherEvent, edges_to_discard
+from lgts._lazy import lazy_attributes
 
-__all__ = [
-    "STATE_FORMAT",
-    "STATUSES",
-    "STRATEGIES",
-    "UCB1",
-    "CurriculumResult",
-    "CurvePoint",
-    "Edge",
-    "EdgeRecord",
-    "EpsilonGreedy",
-    "LearningProgress",
-    "Student",
-    "StudentReport",
-    "SyntheticPolicy",
-    "SyntheticStudent",
-    "Teacher",
-    "TeacherConfig",
-    "TeacherEvent",
-    "TeacherStrategy",
-    "ThompsonSampling",
-    "curve_rows",
-    "edge_name",
-    "edges_to_discard",
-    "load_student",
-    "make_strategy",
-    "paper_return",
-    "resolve_edge",
-    "result_dict",
-]
+# The names load lazily: the CLI reads the defaults in config without paying for
+# networkx (the teacher's import).
+_LAZY = {
+    "TeacherConfig": "lgts.curriculum.config",
+    "DEFAULT_BUDGET": "lgts.curriculum.config",
+    "edge_name": "lgts.curriculum.edges",
+    "resolve_edge": "lgts.curriculum.edges",
+    "STATUSES": "lgts.curriculum.result",
+    "CurriculumResult": "lgts.curriculum.result",
+    "CurvePoint": "lgts.curriculum.result",
+    "EdgeRecord": "lgts.curriculum.result",
+    "curve_rows": "lgts.curriculum.result",
+    "result_dict": "lgts.curriculum.result",
+    "STRATEGIES": "lgts.curriculum.strategies",
+    "UCB1": "lgts.curriculum.strategies",
+    "EpsilonGreedy": "lgts.curriculum.strategies",
+    "LearningProgress": "lgts.curriculum.strategies",
+    "TeacherStrategy": "lgts.curriculum.strategies",
+    "ThompsonSampling": "lgts.curriculum.strategies",
+    "make_strategy": "lgts.curriculum.strategies",
+    "Edge": "lgts.curriculum.student",
+    "Student": "lgts.curriculum.student",
+    "StudentReport": "lgts.curriculum.student",
+    "paper_return": "lgts.curriculum.student",
+    "SyntheticPolicy": "lgts.curriculum.synthetic",
+    "SyntheticStudent": "lgts.curriculum.synthetic",
+    "load_student": "lgts.curriculum.synthetic",
+    "STATE_FORMAT": "lgts.curriculum.teacher",
+    "Teacher": "lgts.curriculum.teacher",
+    "TeacherEvent": "lgts.curriculum.teacher",
+    "edges_to_discard": "lgts.curriculum.teacher",
+}
+
+__all__, __getattr__, __dir__ = lazy_attributes(__name__, _LAZY)

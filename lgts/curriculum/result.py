@@ -133,6 +133,7 @@ def result_dict(
     graph: str,
     seed: int | None,
     success_rate: float | None = None,
+    spec_success_rate: float | None = None,
 ) -> dict[str, Any]:
     """The run's result in the shared JSON schema.
 
@@ -144,6 +145,8 @@ def result_dict(
         seed: the run's seed.
         success_rate: the success rate of the chained policies; by default the
             result's ``success_estimate`` (``lgts train`` passes its evaluation).
+        spec_success_rate: the fraction of evaluation episodes whose label trace the
+            oracle spec accepts (None: not measured, as in ``lgts simulate``).
     """
     rate = result.success_estimate if success_rate is None else float(success_rate)
     return {
@@ -154,6 +157,7 @@ def result_dict(
         "converged": result.converged,
         "interactions": result.interactions,
         "success_rate": rate,
+        "spec_success_rate": None if spec_success_rate is None else float(spec_success_rate),
         "chain": list(result.chain),
         "edges": [
             {

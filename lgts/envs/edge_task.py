@@ -7,17 +7,23 @@
 
     Task(v_i, v_j) = F(v_j) & G(!v_r for every other successor r of v_i) & G(!avoid)
 
-Each step's label is classified by :class:`EdgeConditions`: the avoid condition first,
-then the sibling successors, then the target, so a letter that satisfies both ``v_j``
-and a sibling fails, as the formula says. The label of the state an episode starts in
-is not checked: it is ``v_i``'s state, reached by the environment's reset or by the
-chain, and only the transitions the edge's policy makes count.
+(:meth:`SubgoalGraph.edge_task`: where ``v_j``'s label implies a sibling's, the sibling
+conjunct is ``G(v_r -> v_j)``, so a letter counts for the most specific successor).
+Each step's label is read by the edge's :class:`~lgts.graphs.monitor.EdgeMonitor`, the
+DFA of that very formula: the episode succeeds when the DFA accepts and fails when it
+can no longer accept. The label of the state an episode starts in is not read: it is
+``v_i``'s state, reached by the environment's reset or by the chain, and only the
+transitions the edge's policy makes count.
 
 Policy chaining: when ``v_i`` is not the start node, every reset runs the policies of a
 path from the start to ``v_i`` (:func:`chain_path` over the edges that have a policy)
 from the environment's initial state; each chained edge gets the same horizon and the
 same success/failure rules as its own task. A chain that fails is retried from a new
 reset, and the attempts and failures are counted (:attr:`EdgeTaskEnv.chain_failure_rate`).
+When ``max_chain_attempts`` chains in a row fail, the reset gives up: the episode it
+starts ends on its first step with outcome ``chain-failed`` and reward 0, without
+stepping the environment, so the learner counts a failed episode and the run goes on
+(:attr:`EdgeTaskEnv.chain_aborts` counts them).
 
 All steps, chained or not, are counted by one :class:`InteractionCounter`, which
 several environments (the copies of a vectorised environment, the environments of
@@ -40,32 +46,34 @@ import numpy as np
 
 from lgts.curriculum.student import paper_return
 from lgts.envs.labelling import PROPOSITIONS
-from lgts.errors import InputError, LgtsError, UnknownNameError
+from lgts.errors import InputError
+from lgts.graphs.monitor import (
+    AVOID,
+    CHAIN_FAILED,
+    ENDED,
+    OUTCOMES,
+    SIBLING,
+    SUCCESS,
+    TIMEOUT,
+    EdgeMonitor,
+)
 from lgts.graphs.subgoal import SubgoalGraph
-from lgts.logic import formula as F
-from lgts.logic.semantics import evaluate
 
 #: An edge of the sub-goal graph, ``(src, dst)``.
 Edge = tuple[str, str]
 #: What a chain policy is: ``policy(observation, rng) -> action``.
 ChainPolicy = Callable[[Any, np.random.Generator], Any]
 
-#: Outcomes of an edge episode (``info["outcome"]`` on its last step).
-SUCCESS = "success"  #: the label satisfied the edge's target
-SIBLING = "sibling"  #: the label satisfied another successor of the edge's source
-AVOID = "avoid"  #: the label satisfied the graph's avoid condition
-ENDED = "ended"  #: the environment terminated the episode on its own
-TIMEOUT = "timeout"  #: the horizon T (or the environment's own limit) was reached
-OUTCOMES = (SUCCESS, SIBLING, AVOID, ENDED, TIMEOUT)
+__all__ = [
+    "AVOID", "CHAIN_FAILED", "ENDED", "OUTCOMES", "SIBLING", "SUCCESS", "TIMEOUT",
+    "ChainPolicy", "ChainRun", "Edge", "EdgeMonitor", "EdgeTaskEnv",
+    "InteractionCounter", "chain_path", "run_chain",
+]
 
 #: The default horizon T of an edge episode (the paper's).
 DEFAULT_HORIZON = 100
 #: The default number of chaining attempts per reset before giving up.
 DEFAULT_CHAIN_ATTEMPTS = 100
-
-
-class ChainingError(LgtsError, RuntimeError):
-    """The chained policies failed to reach an edge's source on every attempt."""
 
 
 class InteractionCounter:
@@ -88,57 +96,6 @@ class InteractionCounter:
 
     def __repr__(self) -> str:
         return f"InteractionCounter({self.count})"
-
-
-class EdgeConditions:
-    """The success and failure conditions of one edge, evaluated on labels.
-
-    Args:
-        graph: the sub-goal graph.
-        edge: the edge ``(src, dst)``.
-
-    Examples:
-        >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]], avoid="lava")
-        >>> c = EdgeConditions(g, ("s", "a"))
-        >>> [c.classify(frozenset(x)) for x in ({"a"}, {"b"}, {"a", "lava"}, set())]
-        ['success', 'sibling', 'avoid', None]
-    """
-
-    def __init__(self, graph: SubgoalGraph, edge: Edge) -> None:
-        edge = _check_edge(graph, edge)
-        self.edge = edge
-        self.target: F.Formula = graph.labels[edge[1]]
-        self.siblings: tuple[F.Formula, ...] = tuple(
-            graph.labels[other] for other in graph.successors(edge[0]) if other != edge[1]
-        )
-        self.avoid: F.Formula = graph.avoid
-        self._cache: dict[frozenset[str], str | None] = {}
-
-    def classify(self, labels: frozenset[str]) -> str | None:
-        """``"avoid"``, ``"sibling"``, ``"success"`` or None (the episode goes on).
-
-        Results are cached per label set (the labelled environments share their label
-        objects, so a lookup is all a step usually costs).
-        """
-        try:
-            return self._cache[labels]
-        except KeyError:
-            pass
-        if evaluate(self.avoid, labels):
-            outcome: str | None = AVOID
-        elif any(evaluate(s, labels) for s in self.siblings):
-            outcome = SIBLING
-        elif evaluate(self.target, labels):
-            outcome = SUCCESS
-        else:
-            outcome = None
-        self._cache[frozenset(labels)] = outcome
-        return outcome
-
-    def __getstate__(self) -> dict[str, Any]:
-        state = dict(self.__dict__)
-        state["_cache"] = {}
-        return state
 
 
 def chain_path(graph: SubgoalGraph, edges: Sequence[Edge] | Mapping[Edge, Any],
@@ -208,30 +165,33 @@ def run_chain(
     env: gym.Env,
     path: Sequence[Edge],
     policies: Mapping[Edge, ChainPolicy],
-    conditions: Mapping[Edge, EdgeConditions],
+    monitors: Mapping[Edge, EdgeMonitor],
     observation: Any,
     info: dict[str, Any],
     *,
     horizon: int,
     rng: np.random.Generator,
     counter: InteractionCounter | None = None,
+    trace: list[frozenset[str]] | None = None,
 ) -> ChainRun:
     """Run the policies of ``path`` one after the other from the current state of ``env``.
 
-    Each edge's policy acts until its :class:`EdgeConditions` say success (then the
-    next edge starts from that state) or failure, or until ``horizon`` steps or the end
-    of the environment's episode (failure).
+    Each edge's policy acts until its :class:`~lgts.graphs.monitor.EdgeMonitor` says
+    success (then the next edge starts from that state) or failure, or until
+    ``horizon`` steps or the end of the environment's episode (failure).
 
     Args:
         env: a labelled environment, already reset (or in the state to start from).
         path: the edges to run, in order.
         policies: edge -> chain policy ``policy(observation, rng) -> action``.
-        conditions: edge -> its conditions (every edge of ``path``).
+        monitors: edge -> its monitor (every edge of ``path``); each is reset when its
+            edge starts.
         observation: the current observation.
         info: the current info dict.
         horizon: ``T``, the step limit of each edge.
         rng: passed to the policies.
         counter: incremented once per step, when given.
+        trace: when given, the label of every step is appended to it.
 
     Returns:
         The :class:`ChainRun`.
@@ -239,13 +199,17 @@ def run_chain(
     steps = 0
     for edge in path:
         policy = policies[edge]
-        classify = conditions[edge].classify
+        monitor = monitors[edge]
+        monitor.reset()
         for _ in range(horizon):
             observation, _, terminated, truncated, info = env.step(policy(observation, rng))
             steps += 1
             if counter is not None:
                 counter.count += 1
-            outcome = classify(info[PROPOSITIONS])
+            letter = info[PROPOSITIONS]
+            if trace is not None:
+                trace.append(letter)
+            outcome = monitor.step(letter)
             if outcome == SUCCESS:
                 break
             if outcome is not None:
@@ -277,18 +241,21 @@ class EdgeTaskEnv(gym.Env):
 
     ## Termination
 
-    Terminated on success (the label satisfies ``v_j``), on failure (it satisfies a
-    sibling successor of ``v_i`` or the avoid condition, checked first), or when the
-    wrapped environment terminates on its own; truncated after ``T`` steps or when the
-    wrapped environment truncates. The last step's ``info["outcome"]`` is one of
-    :data:`OUTCOMES`; every step's ``info["is_success"]`` says whether ``v_j`` was
-    reached (what stable-baselines3 reads for success rates).
+    Terminated on success (the edge task's DFA accepts: the label satisfies ``v_j``), on
+    failure (the DFA can no longer accept: the label satisfies the avoid condition or
+    counts for a sibling successor of ``v_i``), when the wrapped environment terminates
+    on its own, or at once when the chain to ``v_i`` failed ``max_chain_attempts`` times;
+    truncated after ``T`` steps or when the wrapped environment truncates. The last
+    step's ``info["outcome"]`` is one of :data:`OUTCOMES`; every step's
+    ``info["is_success"]`` says whether ``v_j`` was reached (what stable-baselines3
+    reads for success rates).
 
     ## Chaining statistics
 
-    :attr:`chain_attempts` (chains run), :attr:`chain_failures` (those that failed) and
-    :attr:`chain_failure_rate`; ``reset``'s info also carries ``chain_attempts`` and
-    ``chain_steps`` of that reset.
+    :attr:`chain_attempts` (chains run), :attr:`chain_failures` (those that failed),
+    :attr:`chain_failure_rate` and :attr:`chain_aborts` (resets that gave up);
+    ``reset``'s info also carries ``chain_attempts``, ``chain_steps`` and
+    ``chain_failed`` of that reset.
 
     Args:
         env: the labelled environment (for example ``lgts.envs.make("LgTS-DoorKey-v0")``).
@@ -299,7 +266,8 @@ class EdgeTaskEnv(gym.Env):
             are found by :func:`chain_path` at each reset.
         horizon: ``T``, the step limit of an episode and of each chained edge.
         counter: the shared interaction counter (a new one when None).
-        max_chain_attempts: resets tried before :class:`ChainingError` is raised.
+        max_chain_attempts: chains tried per reset; when all fail, the episode ends on
+            its first step with outcome ``chain-failed`` (see the module docstring).
 
     Raises:
         UnknownNameError: ``edge`` is not an edge of ``graph``.
@@ -337,8 +305,8 @@ class EdgeTaskEnv(gym.Env):
                              f"got {max_chain_attempts!r}")
         self.env = env
         self.graph = graph
-        self.conditions = EdgeConditions(graph, edge)
-        self.edge: Edge = self.conditions.edge
+        self.monitor = EdgeMonitor(graph, edge)
+        self.edge: Edge = self.monitor.edge
         self.policies: Mapping[Edge, ChainPolicy] = {} if policies is None else policies
         self.horizon = int(horizon)
         self.counter = InteractionCounter() if counter is None else counter
@@ -349,8 +317,11 @@ class EdgeTaskEnv(gym.Env):
         self.render_mode = getattr(env, "render_mode", None)
         self.chain_attempts = 0
         self.chain_failures = 0
+        self.chain_aborts = 0
         self.steps = 0
-        self._chain_conditions: dict[Edge, EdgeConditions] = {}
+        self._chain_failed = False
+        self._last_observation: Any = None
+        self._chain_monitors: dict[Edge, EdgeMonitor] = {}
         self._last_path: list[Edge] | None = None
 
     # -- queries ------------------------------------------------------------------
@@ -385,23 +356,25 @@ class EdgeTaskEnv(gym.Env):
                 ``np_random`` (passed to the chain policies).
             options: passed to the wrapped environment's resets.
 
-        Raises:
-            ChainingError: every one of ``max_chain_attempts`` chains failed.
+        When every one of ``max_chain_attempts`` chains fails, the observation is the
+        last one reached and ``info["chain_failed"]`` is True: the next step ends the
+        episode as a failure.
         """
         super().reset(seed=seed)
         path = self.chain()
         if path != self._last_path:
             self._last_path = path
             for edge in path:
-                if edge not in self._chain_conditions:
-                    self._chain_conditions[edge] = EdgeConditions(self.graph, edge)
+                if edge not in self._chain_monitors:
+                    self._chain_monitors[edge] = EdgeMonitor(self.graph, edge)
         rng = self.np_random
         attempts = chain_steps = 0
+        failed = False
         observation, info = self.env.reset(seed=seed, options=options)
         while path:
             attempts += 1
             self.chain_attempts += 1
-            run = run_chain(self.env, path, self.policies, self._chain_conditions,
+            run = run_chain(self.env, path, self.policies, self._chain_monitors,
                             observation, info, horizon=self.horizon, rng=rng,
                             counter=self.counter)
             chain_steps += run.steps
@@ -410,25 +383,35 @@ class EdgeTaskEnv(gym.Env):
                 break
             self.chain_failures += 1
             if attempts >= self.max_chain_attempts:
-                raise ChainingError(
-                    f"edge {self.edge[0]} -> {self.edge[1]}: the chain "
-                    f"{' -> '.join([path[0][0], *(dst for _, dst in path)])} failed "
-                    f"{attempts} times in a row (last at edge {run.failed_edge[0]} -> "
-                    f"{run.failed_edge[1]}: {run.outcome})"
-                )
+                failed = True
+                self.chain_aborts += 1
+                break
             observation, info = self.env.reset(options=options)
         self.steps = 0
+        self._chain_failed = failed
+        self._last_observation = observation if failed else None
+        self.monitor.reset()
         info = dict(info)
         info["chain_attempts"] = attempts
         info["chain_steps"] = chain_steps
+        info["chain_failed"] = failed
         return observation, info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
-        """Step the wrapped environment once and classify the label reached."""
+        """Step the wrapped environment once and read the label reached.
+
+        After a reset whose chains all failed, the episode ends here without stepping
+        the environment (outcome ``chain-failed``, reward 0).
+        """
+        if self._chain_failed:
+            self._chain_failed = False
+            self.steps += 1
+            info = {"outcome": CHAIN_FAILED, "is_success": False}
+            return self._last_observation, 0.0, True, False, info
         observation, _, terminated, truncated, info = self.env.step(action)
         self.counter.count += 1
         self.steps = steps = self.steps + 1
-        outcome = self.conditions.classify(info[PROPOSITIONS])
+        outcome = self.monitor.step(info[PROPOSITIONS])
         reward = 0.0
         if outcome is None:
             if terminated:
@@ -466,18 +449,6 @@ class EdgeTaskEnv(gym.Env):
         """Give an unpickled environment its chain policies and interaction counter back."""
         self.policies = policies
         self.counter = counter
-
-
-def _check_edge(graph: SubgoalGraph, edge: Any) -> Edge:
-    try:
-        src, dst = edge
-    except (TypeError, ValueError):
-        raise InputError(f"an edge is a pair (src, dst) of node names, got {edge!r}") from None
-    pair = (str(src), str(dst))
-    if pair not in set(graph.edges):
-        raise UnknownNameError("edge", f"{pair[0]} -> {pair[1]}",
-                               [f"{s} -> {d}" for s, d in graph.edges])
-    return pair
 
 
 def _is_int(value: Any) -> bool:

@@ -58,6 +58,22 @@ def equivalent(left: F.Formula, right: F.Formula) -> bool:
     return bdd_of(left) == bdd_of(right)
 
 
+def implies(left: F.Formula, right: F.Formula) -> bool:
+    """Whether every letter satisfying ``left`` satisfies ``right``.
+
+    Examples:
+        >>> from lgts.logic import parse
+        >>> implies(parse("a & b"), parse("a")), implies(parse("a"), parse("a & b"))
+        (True, False)
+    """
+    return (bdd_of(left) & ~bdd_of(right)) == _manager().false
+
+
+def satisfiable(formula: F.Formula) -> bool:
+    """Whether some letter satisfies the propositional ``formula``."""
+    return bdd_of(formula) != _manager().false
+
+
 def prime_cubes(guard: Function) -> list[Cube]:
     """All prime implicants of ``guard``, in canonical order (see :func:`cube_key`).
 

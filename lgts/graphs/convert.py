@@ -15,7 +15,11 @@ Automaton -> SubgoalGraph (the oracle graph):
 
 Expansion stops at accepting states: a node at an accepting state is a goal, and when
 there are several they are merged into one goal node labelled by the disjunction of
-their labels. An edge that would close a cycle (a DFA with a loop through several
+their labels. When the task's goal is known (the domain's ``goal``), the goal node's
+label is conjoined with it, so the label means that the task is done: in search and
+rescue the accepting sub-goals are ``Rescued(Survivor_2)`` (after the first survivor)
+and ``Rescued(Survivor_1)`` (after the second), whose disjunction alone holds after the
+first rescue. An edge that would close a cycle (a DFA with a loop through several
 states) is left out, in breadth-first order, as for LLM paths; nodes that then cannot
 reach the goal are dropped.
 
@@ -91,6 +95,7 @@ def graph_from_automaton(
     dfa: Automaton,
     *,
     start_label: F.Formula | None = None,
+    goal_label: F.Formula | None = None,
     source: str = "oracle",
 ) -> SubgoalGraph:
     """The sub-goal graph of an automaton (the oracle graph); see the module rules.
@@ -99,6 +104,8 @@ def graph_from_automaton(
         dfa: a complete DFA (minimised first, so equal languages give equal graphs).
         start_label: the start node's label (the domain's start state); ``true`` when
             None. It is not a sub-goal: nothing checks it.
+        goal_label: the task's goal (the domain's); when given, the goal node's label
+            is conjoined with it (see the module rules).
         source: recorded as the graph's ``source``.
 
     Returns:
@@ -154,6 +161,12 @@ def graph_from_automaton(
         labels[goal] = canonical_formula(merged)
         goal_set = set(goals)
         edges = [(s, goal if d in goal_set else d) for s, d in edges]
+    if goal_label is not None:
+        done = bdd_of(labels[goal]) & bdd_of(goal_label)
+        if done == mgr.false:
+            raise InputError(f"the goal {to_string(goal_label)} contradicts the automaton's "
+                             f"accepting sub-goal {to_string(labels[goal])}")
+        labels[goal] = canonical_formula(done)
 
     succ: dict[tuple[int, str], list[tuple[int, str]]] = {key: [] for key in labels}
     pred: dict[tuple[int, str], list[tuple[int, str]]] = {key: [] for key in labels}

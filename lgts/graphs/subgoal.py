@@ -146,6 +146,7 @@ class SubgoalGraph:
         automaton: Automaton,
         *,
         start_label: F.Formula | str | None = None,
+        goal_label: F.Formula | str | None = None,
         source: str = "oracle",
     ) -> SubgoalGraph:
         """The sub-goal graph of an automaton (the oracle graph).
@@ -158,6 +159,8 @@ class SubgoalGraph:
             automaton: a DFA, typically ``to_dfa(spec)``.
             start_label: the start node's label, typically the domain's start state;
                 ``true`` when None (the start label is never checked).
+            goal_label: the task's goal, typically the domain's; the goal node's label
+                is conjoined with it, so reaching the goal node means the task is done.
             source: recorded as the graph's ``source``.
 
         Examples:
@@ -170,7 +173,9 @@ class SubgoalGraph:
         from lgts.graphs.convert import graph_from_automaton
 
         label = _as_formula(start_label) if start_label is not None else None
-        return graph_from_automaton(automaton, start_label=label, source=source)
+        goal = _as_formula(goal_label) if goal_label is not None else None
+        return graph_from_automaton(automaton, start_label=label, goal_label=goal,
+                                    source=source)
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any], *, file: str = "<json>") -> SubgoalGraph:
@@ -299,28 +304,124 @@ class SubgoalGraph:
     def edge_task(self, src: str, dst: str) -> F.Formula:
         """The reach-avoid task formula of the edge ``src -> dst``.
 
-        ``F(dst) & G(!r)`` for every other successor ``r`` of ``src``, ``& G(!avoid)``
-        (the avoid conjunct is left out when the avoid condition is ``false``).
+        ``F(dst) & G(!avoid)`` and, for every other successor ``r`` of ``src``,
+        ``G(!r)``; when ``dst``'s label implies ``r``'s (``dst`` is the more specific
+        sub-goal, as ``Holding(Extinguisher) & Rescued(Survivor_1)`` beside
+        ``Rescued(Survivor_1)``), ``G(r -> dst)`` instead: a letter that satisfies
+        several successors counts for the most specific one. (Where no successor is the
+        most specific, the letter counts for none; :meth:`problems` reports such
+        pairs.) The avoid conjunct is left out when the avoid condition is ``false``.
 
         Examples:
             >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]], avoid="lava")
             >>> str(g.edge_task("s", "a"))
             'F a & G !b & G !lava'
+            >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "a & b", "g"]])
+            >>> str(g.edge_task("s", "a & b")), str(g.edge_task("s", "a"))
+            ('F(a & b) & G(a -> a & b)', 'F a & G !(a & b)')
         """
+        from lgts.graphs.boolean import implies
+
         if (src, dst) not in set(self.edges):
             valid = [f"{s} -> {d}" for s, d in self.edges]
             raise UnknownNameError("edge", f"{src} -> {dst}", valid)
-        parts: list[F.Formula] = [F.Eventually(self.labels[dst])]
+        target = self.labels[dst]
+        parts: list[F.Formula] = [F.Eventually(target)]
         for other in self.successors(src):
-            if other != dst:
-                parts.append(F.Always(F.Not(self.labels[other])))
+            if other == dst:
+                continue
+            label = self.labels[other]
+            if implies(target, label):
+                parts.append(F.Always(F.Implies(label, target)))
+            else:
+                parts.append(F.Always(F.Not(label)))
         if not isinstance(self.avoid, F.FalseF):
             parts.append(F.Always(F.Not(self.avoid)))
         return F.conjunction(parts)
 
+    def empty_edges(self) -> list[tuple[str, str]]:
+        """The edges whose task is unsatisfiable: their task automaton is empty.
+
+        No letter satisfies the target without the avoid condition or a sibling that
+        the target does not imply, so an episode of such an edge never succeeds.
+
+        Examples:
+            >>> SubgoalGraph.from_paths([["s", "a", "g"]], avoid="a").empty_edges()
+            [('s', 'a')]
+        """
+        from lgts.graphs.boolean import implies, satisfiable
+
+        found = []
+        safe = F.Not(self.avoid)
+        for src, dst in self.edges:
+            target = self.labels[dst]
+            win = [target, safe]
+            for other in self.successors(src):
+                if other != dst and not implies(target, self.labels[other]):
+                    win.append(F.Not(self.labels[other]))
+            if not satisfiable(F.conjunction(win)):
+                found.append((src, dst))
+        return found
+
+    def ambiguous_successors(self) -> list[tuple[str, str, str]]:
+        """Pairs of successors for which a letter may count for neither or for both.
+
+        ``(node, a, b)``: ``a`` and ``b`` follow ``node``, some letter satisfies both
+        without the avoid condition, and neither label implies the other (that letter
+        fails both edges) or each implies the other (it succeeds on both). Whether the
+        environment can produce such a letter is not known here.
+
+        Examples:
+            >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]])
+            >>> g.ambiguous_successors()
+            [('s', 'a', 'b')]
+        """
+        from lgts.graphs.boolean import implies, satisfiable
+
+        found = []
+        safe = F.Not(self.avoid)
+        for node in self.nodes:
+            succ = self._succ[node]
+            for i, a in enumerate(succ):
+                for b in succ[i + 1:]:
+                    la, lb = self.labels[a], self.labels[b]
+                    forward, backward = implies(la, lb), implies(lb, la)
+                    if forward != backward:
+                        continue  # one is the more specific: the letter counts for it
+                    if (forward and backward) or satisfiable(F.conjunction([la, lb, safe])):
+                        found.append((node, a, b))
+        return found
+
+    def problems(self) -> list[str]:
+        """:meth:`empty_edges` and :meth:`ambiguous_successors`, one sentence each.
+
+        Examples:
+            >>> SubgoalGraph.from_paths([["s", "a", "g"]], avoid="a").problems()[0]
+            'edge s -> a can never succeed: its task F a & G !a is unsatisfiable'
+        """
+        found = [f"edge {src} -> {dst} can never succeed: its task "
+                 f"{to_string(self.edge_task(src, dst))} is unsatisfiable"
+                 for src, dst in self.empty_edges()]
+        for node, a, b in self.ambiguous_successors():
+            if implies_both(self.labels[a], self.labels[b]):
+                found.append(f"successors {a} and {b} of {node} have equivalent labels: a "
+                             f"letter satisfying them counts for both edges")
+            else:
+                found.append(f"successors {a} and {b} of {node} can hold on the same letter "
+                             f"and neither implies the other: that letter counts for neither "
+                             f"edge")
+        return found
+
     def edge_tasks(self) -> dict[tuple[str, str], F.Formula]:
         """The task formula of every edge."""
         return {edge: self.edge_task(*edge) for edge in self.edges}
+
+
+def implies_both(a: F.Formula, b: F.Formula) -> bool:
+    """Whether the propositional formulas ``a`` and ``b`` are equivalent."""
+    from lgts.graphs.boolean import implies
+
+    return implies(a, b) and implies(b, a)
 
 
 def _as_formula(value: F.Formula | str) -> F.Formula:

@@ -1,9 +1,13 @@
 """Chained evaluation: run the learned policies of a start-to-goal path from the start state.
 
 The quantity of the paper's tables: the fraction of ``K`` episodes in which the chain
-of edge policies, each run under its edge task's rules (success on its target, failure
-on a sibling or the avoid condition, at most ``T`` steps), takes the agent from the
-environment's initial state to the goal node.
+of edge policies, each run under its edge task's rules (its edge monitor: success on its
+target, failure on a sibling or the avoid condition, at most ``T`` steps), takes the
+agent from the environment's initial state to the goal node (``success_rate``).
+
+A formal measure beside it: the fraction of those episodes whose whole label trace,
+the reset's letter first, the oracle spec's DFA accepts (``spec_success_rate``: goal
+reached, avoid condition never met).
 """
 
 from __future__ import annotations
@@ -19,12 +23,14 @@ from lgts.envs.edge_task import (
     DEFAULT_HORIZON,
     ChainPolicy,
     Edge,
-    EdgeConditions,
     InteractionCounter,
     run_chain,
 )
+from lgts.envs.labelling import PROPOSITIONS
 from lgts.errors import InputError
+from lgts.graphs.monitor import EdgeMonitor, Monitor
 from lgts.graphs.subgoal import SubgoalGraph
+from lgts.logic.formula import Formula
 
 #: The default number of evaluation episodes (K).
 DEFAULT_EPISODES = 100
@@ -41,6 +47,8 @@ class ChainEvaluation:
         failures: ``"src -> dst: outcome"`` -> count, for the episodes that failed.
         seed: the seed of the first reset and of the policies' sampling.
         deterministic: whether the policies took their most likely actions.
+        spec_successes: the episodes whose label trace the oracle spec's DFA accepts
+            (None when no spec was given).
     """
 
     episodes: int
@@ -49,16 +57,26 @@ class ChainEvaluation:
     failures: dict[str, int] = field(default_factory=dict)
     seed: int | None = None
     deterministic: bool = False
+    spec_successes: int | None = None
 
     @property
     def success_rate(self) -> float:
         """``successes / episodes``."""
         return self.successes / self.episodes if self.episodes else 0.0
 
+    @property
+    def spec_success_rate(self) -> float | None:
+        """``spec_successes / episodes`` (None without a spec)."""
+        if self.spec_successes is None:
+            return None
+        return self.spec_successes / self.episodes if self.episodes else 0.0
+
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-able dict (``success_rate`` included)."""
+        """A JSON-able dict (``success_rate`` and ``spec_success_rate`` included)."""
         return {"episodes": self.episodes, "successes": self.successes,
-                "success_rate": self.success_rate, "interactions": self.interactions,
+                "success_rate": self.success_rate, "spec_successes": self.spec_successes,
+                "spec_success_rate": self.spec_success_rate,
+                "interactions": self.interactions,
                 "failures": dict(self.failures), "seed": self.seed,
                 "deterministic": self.deterministic}
 
@@ -72,6 +90,7 @@ def evaluate_chain(
     episodes: int = DEFAULT_EPISODES,
     horizon: int = DEFAULT_HORIZON,
     seed: int | None = 0,
+    spec: Formula | Monitor | None = None,
 ) -> ChainEvaluation:
     """Run the chain's policies from the initial state ``episodes`` times.
 
@@ -83,6 +102,8 @@ def evaluate_chain(
         episodes: K.
         horizon: ``T``, the step limit of each edge.
         seed: seeds the first reset and the policies' sampling (None: unseeded).
+        spec: the oracle spec (or its monitor); when given, each episode's label trace
+            (the reset's letter, then every step's) is checked against it.
 
     Returns:
         The :class:`ChainEvaluation`.
@@ -98,7 +119,8 @@ def evaluate_chain(
     if not isinstance(episodes, int) or isinstance(episodes, bool) or episodes < 1:
         raise InputError(f"episodes must be an integer >= 1, got {episodes!r}")
     path = list(zip(chain, chain[1:]))
-    conditions = {edge: EdgeConditions(graph, edge) for edge in path}
+    monitors = {edge: EdgeMonitor(graph, edge) for edge in path}
+    oracle = spec if isinstance(spec, Monitor) or spec is None else Monitor(spec)
     missing = [f"{s} -> {d}" for s, d in path if (s, d) not in policies]
     if missing:
         raise InputError(f"no policy for the chain's edges {missing}")
@@ -107,16 +129,21 @@ def evaluate_chain(
     rng = np.random.default_rng(seed)
     counter = InteractionCounter()
     successes = 0
+    spec_successes = None if oracle is None else 0
     failures: dict[str, int] = {}
     deterministic = all(getattr(policies[e], "deterministic", False) for e in path)
     for episode in range(episodes):
         observation, info = env.reset(seed=seed if episode == 0 else None)
-        run = run_chain(env, path, policies, conditions, observation, info, horizon=horizon,
-                        rng=rng, counter=counter)
+        trace = None if oracle is None else [info[PROPOSITIONS]]
+        run = run_chain(env, path, policies, monitors, observation, info, horizon=horizon,
+                        rng=rng, counter=counter, trace=trace)
+        if oracle is not None and trace is not None and oracle.accepts(trace):
+            spec_successes = (spec_successes or 0) + 1
         if run.success:
             successes += 1
         else:
             assert run.failed_edge is not None
             key = f"{run.failed_edge[0]} -> {run.failed_edge[1]}: {run.outcome}"
             failures[key] = failures.get(key, 0) + 1
-    return ChainEvaluation(episodes, successes, counter.count, failures, seed, deterministic)
+    return ChainEvaluation(episodes, successes, counter.count, failures, seed, deterministic,
+                           spec_successes)

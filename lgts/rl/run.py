@@ -45,9 +45,10 @@ import numpy as np
 from lgts.curriculum import Teacher, result_dict
 from lgts.curriculum.edges import edge_name
 from lgts.envs.edge_task import Edge
-from lgts.errors import InputError
+from lgts.errors import InputError, LgtsError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
+from lgts.logic.formula import Formula
 from lgts.rl.evaluate import DEFAULT_EPISODES, ChainEvaluation, evaluate_chain
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
@@ -258,18 +259,22 @@ class TrainingRun:
             self.student.save_policy(edge, folder / policy_file(self._index(edge), edge))
         evaluation: ChainEvaluation | None = None
         rate: float | None = None
+        spec_rate: float | None = None
         if result.converged and self.config.eval_episodes > 0:
             policies = {edge: EdgePolicy(self.student.model(edge),
                                          deterministic=self.config.eval_deterministic)
                         for edge in result.chain_edges}
             evaluation = evaluate_chain(self.make_env, self.graph, result.chain, policies,
                                         episodes=self.config.eval_episodes,
-                                        horizon=self.config.horizon, seed=self.eval_seed)
+                                        horizon=self.config.horizon, seed=self.eval_seed,
+                                        spec=oracle_spec(self.config))
             rate = evaluation.success_rate
+            spec_rate = evaluation.spec_success_rate
         elif not result.converged:
             rate = 0.0
         data = result_dict(result, approach=self.config.approach, env=self.config.env,
-                           graph=self.config.graph, seed=self.config.seed, success_rate=rate)
+                           graph=self.config.graph, seed=self.config.seed, success_rate=rate,
+                           spec_success_rate=spec_rate)
         write_json(self.directory / RESULT_FILE, data)
         chain = self.student.chain_stats()
         write_json(self.directory / STATS_FILE, {
@@ -336,6 +341,20 @@ class TrainingRun:
                           f"uses; edges that need them cannot succeed", stacklevel=3)
 
 
+def oracle_spec(config: RunConfig) -> Formula | None:
+    """The oracle spec of a run's task, None when there is none.
+
+    The spec graph's own formula, else the ``oracle.ltlf`` of the run's domain; None
+    also when the graph file is gone.
+    """
+    from lgts.loading import load_graph as load
+
+    try:
+        return load(config.graph, config.domain).oracle()
+    except (OSError, LgtsError):
+        return None
+
+
 def evaluate_run(
     directory: str | os.PathLike[str],
     *,
@@ -393,8 +412,9 @@ def evaluate_run(
     k = episodes if episodes is not None else (config.eval_episodes or DEFAULT_EPISODES)
     make_env = functools.partial(lgts.envs.make, config.env, **dict(config.env_kwargs))
     evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
-                                horizon=config.horizon, seed=seed)
+                                horizon=config.horizon, seed=seed, spec=oracle_spec(config))
     result["success_rate"] = evaluation.success_rate
+    result["spec_success_rate"] = evaluation.spec_success_rate
     if write:
         write_json(result_path, result)
         stats_path = directory / STATS_FILE

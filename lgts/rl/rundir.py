@@ -13,16 +13,13 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from lgts.cli.simulate import DEFAULT_BUDGET as _SIMULATE_BUDGET
-from lgts.curriculum import TeacherConfig
+from lgts.curriculum.config import DEFAULT_BUDGET, TeacherConfig
 from lgts.envs.edge_task import DEFAULT_HORIZON, Edge
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import read_json
 from lgts.rl.evaluate import DEFAULT_EPISODES
 
-#: The default budget of interactions of a run: ``lgts simulate``'s.
-DEFAULT_BUDGET = _SIMULATE_BUDGET
 RUN_FORMAT = "lgts.run/1"
 CHECKPOINT_FORMAT = "lgts.checkpoint/1"
 RUN_FILE = "run.json"
@@ -122,11 +119,12 @@ class RunConfig:
 def load_graph(path: str | os.PathLike[str], domain: str | None = None) -> tuple[SubgoalGraph, str]:
     """The graph of an llm.json (approach ``lgts``) or an LTLf spec (``agts``).
 
-    As ``lgts simulate`` and ``lgts graph`` read them (:func:`lgts.cli.simulate.load_graph`).
+    :func:`lgts.loading.load_graph`'s graph and approach.
     """
-    from lgts.cli.simulate import load_graph as _load
+    from lgts.loading import load_graph as _load
 
-    return _load(str(path), domain)
+    loaded = _load(path, domain)
+    return loaded.graph, loaded.approach
 
 
 def policy_file(index: int, edge: Edge) -> str:

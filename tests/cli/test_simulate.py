@@ -75,7 +75,7 @@ def test_json_running_example(run_lgts, llm_json, teacher, seed):
     assert status == 0, err
     data = json.loads(out)
     assert list(data) == ["approach", "env", "graph", "seed", "converged", "interactions",
-                          "success_rate", "chain", "edges"]
+                          "success_rate", "spec_success_rate", "chain", "edges"]
     assert data["approach"] == "lgts" and data["env"] == "synthetic"
     assert data["graph"] == str(llm_json) and data["seed"] == seed
     assert data["converged"] is True

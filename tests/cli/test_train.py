@@ -27,7 +27,7 @@ SMALL = ["--env", "LgTS-DoorKey-v0", "--env-kwargs", "size=7", "--n-envs", "4",
          "--interactions-per-step", "128", "--ppo", "n_steps=32", "batch_size=64",
          "n_epochs=2", "--checkpoint-every", "2", "--eval-episodes", "5", "--no-progress"]
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "chain", "edges"}
+          "spec_success_rate", "chain", "edges"}
 
 
 def main(*args):

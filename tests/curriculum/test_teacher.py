@@ -231,7 +231,7 @@ def test_result_dict_schema(ex):
     result = Teacher(ex.graph, ex.student(0), seed=0).run()
     data = result_dict(result, approach="lgts", env="synthetic", graph="llm.json", seed=0)
     assert list(data) == ["approach", "env", "graph", "seed", "converged", "interactions",
-                          "success_rate", "chain", "edges"]
+                          "success_rate", "spec_success_rate", "chain", "edges"]
     assert data["chain"] == [ex.q0, ex.q2, ex.q3, ex.q4]
     assert data["success_rate"] == result.success_estimate
     assert [list(e) for e in data["edges"]] == [

@@ -11,12 +11,12 @@ from walking import FORWARD, LEFT, PICKUP, TOGGLE, documented_cells, plan
 import lgts.envs
 from lgts.envs.edge_task import (
     AVOID,
+    CHAIN_FAILED,
     ENDED,
     SIBLING,
     SUCCESS,
     TIMEOUT,
-    ChainingError,
-    EdgeConditions,
+    EdgeMonitor,
     EdgeTaskEnv,
     InteractionCounter,
     chain_path,
@@ -182,14 +182,31 @@ def test_rewards_are_never_negative(graph):
     assert min(rewards) == 0.0 and max(rewards) <= 1.0
 
 
-def test_conditions_check_avoid_then_siblings_then_target():
+def _first_letter(monitor, letter):
+    monitor.reset()
+    return monitor.step(frozenset(letter))
+
+
+def test_monitor_checks_avoid_then_siblings_then_target():
     graph = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]], avoid="lava")
-    cond = EdgeConditions(graph, ("s", "a"))
-    assert cond.classify(frozenset({"a", "b"})) == SIBLING  # G !b is violated
-    assert cond.classify(frozenset({"a", "b", "lava"})) == AVOID
-    assert cond.classify(frozenset({"a"})) == SUCCESS
-    assert cond.classify(frozenset()) is None
-    assert EdgeConditions(graph, ("a", "g")).siblings == ()
+    mon = EdgeMonitor(graph, ("s", "a"))
+    assert _first_letter(mon, {"a", "b"}) == SIBLING  # G !b is violated
+    assert _first_letter(mon, {"a", "b", "lava"}) == AVOID
+    assert _first_letter(mon, {"a"}) == SUCCESS
+    assert _first_letter(mon, set()) is None
+    assert str(EdgeMonitor(graph, ("a", "g")).task) == "F g & G !lava"
+
+
+def test_a_letter_counts_for_the_most_specific_successor():
+    # search and rescue's LLM graph: Holding(Extinguisher) has the successors
+    # Rescued(Survivor_1) and Holding(Extinguisher) & Rescued(Survivor_1)
+    graph = SubgoalGraph.from_paths([["s", "e", "r", "g"], ["s", "e", "e & r", "g"]])
+    both, only = EdgeMonitor(graph, ("e", "e & r")), EdgeMonitor(graph, ("e", "r"))
+    assert _first_letter(both, {"e", "r"}) == SUCCESS  # today's code: sibling
+    assert _first_letter(only, {"e", "r"}) == SIBLING
+    assert _first_letter(only, {"r"}) == SUCCESS
+    assert _first_letter(both, {"r"}) == SIBLING
+    assert not both.empty and not only.empty
 
 
 # -- chaining -------------------------------------------------------------------------
@@ -255,21 +272,31 @@ def test_failed_chains_are_retried_and_reported(graph):
     assert counter.count == policy.calls  # failed chains' steps count too
 
 
-def test_a_chain_that_always_fails_raises(graph):
+def test_a_chain_that_always_fails_ends_the_episode_as_a_failure(graph):
+    counter = InteractionCounter()
     base = make_env()
     policy = key2_policy(base, fail_every=1)
-    env = EdgeTaskEnv(base, graph, (K2, DOOR), {(OUT, K2): policy}, max_chain_attempts=3)
-    with pytest.raises(ChainingError, match="failed 3 times in a row.*avoid"):
-        env.reset(seed=0)
+    env = EdgeTaskEnv(base, graph, (K2, DOOR), {(OUT, K2): policy}, max_chain_attempts=3,
+                      counter=counter)
+    obs, info = env.reset(seed=0)
+    assert info["chain_failed"] and env.chain_aborts == 1
     assert env.chain_attempts == env.chain_failures == 3
+    before = counter.count
+    again, reward, terminated, truncated, info = env.step(FORWARD)
+    assert terminated and not truncated and reward == 0.0
+    assert info["outcome"] == CHAIN_FAILED and not info["is_success"]
+    assert np.array_equal(again, obs) and counter.count == before  # no environment step
+    # the next reset tries again
+    _, info = env.reset()
+    assert info["chain_failed"] and env.chain_aborts == 2 and env.chain_attempts == 6
 
 
 def test_run_chain_stops_at_the_first_failed_edge(graph):
     base = make_env()
     obs, info = base.reset(seed=0)
-    conditions = {e: EdgeConditions(graph, e) for e in [(OUT, K1), (K1, DOOR)]}
+    monitors = {e: EdgeMonitor(graph, e) for e in [(OUT, K1), (K1, DOOR)]}
     policies = {(OUT, K1): key2_policy(base), (K1, DOOR): key2_policy(base)}
-    run = run_chain(base, [(OUT, K1), (K1, DOOR)], policies, conditions, obs, info,
+    run = run_chain(base, [(OUT, K1), (K1, DOOR)], policies, monitors, obs, info,
                     horizon=100, rng=np.random.default_rng(0))
     assert not run.success and run.failed_edge == (OUT, K1) and run.outcome == SIBLING
 

@@ -16,7 +16,7 @@ OUT, K2 = "At(OutsideRoom)", "Holding(Key_2)"
 PATHS = [[OUT, "!Holding(Key_1)", "!Unlocked(Door)", K2]]
 SMALL_PPO = {"n_steps": 32, "batch_size": 64, "n_epochs": 2}
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "chain", "edges"}
+          "spec_success_rate", "chain", "edges"}
 
 
 @pytest.fixture
