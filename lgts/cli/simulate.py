@@ -35,6 +35,10 @@ def register(sub: Any) -> None:
                    help="interactions the synthetic student needs per edge")
     p.add_argument("--teacher", default="epsilon-greedy", metavar="NAME",
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
+    p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
+                   default=None,
+                   help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
+                        "robust), q_init (zero, max or a number), ...")
     p.add_argument("--seed", type=int, default=0, help="seed of teacher and student (default 0)")
     p.add_argument("--budget", type=int, default=DEFAULT_BUDGET, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET})")
@@ -53,10 +57,17 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.cli._common import write_output
     from lgts.curriculum import Teacher, TeacherConfig, curve_rows, load_student, result_dict
     from lgts.curriculum.strategies import make_strategy
+    from lgts.errors import InputError
     from lgts.io import write_json
 
+    from lgts.cli.train import parse_pairs
+
     graph, approach = load_graph(args.graph, args.domain)
-    config = TeacherConfig(budget=args.budget)
+    settings = parse_pairs(args.teacher_set, "--teacher-set")
+    for key in ("budget", "interactions_per_step"):
+        if key in settings:
+            raise InputError(f"--teacher-set may not set {key!r}: use --budget")
+    config = TeacherConfig.from_dict({**settings, "budget": args.budget})
     strategy = make_strategy(args.teacher, config)
     teacher_seed, student_seed = np.random.SeedSequence(args.seed).spawn(2)
     student = load_student(args.student, graph.edges, seed=np.random.default_rng(student_seed))

@@ -57,12 +57,15 @@ def register(sub: Any) -> None:
     p.add_argument("--teacher", metavar="NAME", default=None,
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
-                   default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
+                   default=None,
+                   help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
+                        "robust), q_init (zero, max or a number), ...")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed (0)")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions per teacher step (1000)")
+                   help="interactions the teacher asks for per step (1000); PPO spends "
+                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
                    help="step limit of an edge episode (100)")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",

@@ -10,6 +10,7 @@ their paths).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
@@ -23,18 +24,26 @@ Edge = tuple[str, str]
 class StudentReport:
     """What a student reports after training on one edge for a while.
 
+    Both students (PPO and synthetic) report ``g`` and the success rate over the same
+    episodes: the edge's last ``window`` episodes (100 by default), kept across train
+    calls.
+
     Attributes:
-        average_return: the average episode return over the interactions just spent
-            (the teacher's ``g``); with the paper's reward it lies in [0, 1].
+        average_return: the average return of the edge's last ``window`` episodes (the
+            teacher's ``g``); with the paper's reward it lies in [0, 1].
         success_rate: the fraction of those episodes that reached the edge's target
             (the policy's success rate, compared with ``eta``).
         interactions_used: the environment interactions actually spent; may differ
             from the number asked for (rollouts come in whole batches).
+        return_stderr: the standard error of ``average_return`` (sample standard
+            deviation over the square root of the episode count), or None; the robust
+            convergence test reads it.
     """
 
     average_return: float
     success_rate: float
     interactions_used: int
+    return_stderr: float | None = None
 
     def __post_init__(self) -> None:
         ret, rate, used = self.average_return, self.success_rate, self.interactions_used
@@ -46,6 +55,13 @@ class StudentReport:
             raise InputError(f"StudentReport.interactions_used must be an int >= 1; got {used!r}")
         object.__setattr__(self, "average_return", float(ret))
         object.__setattr__(self, "success_rate", float(rate))
+        se = self.return_stderr
+        if se is not None:
+            if isinstance(se, bool) or not isinstance(se, (int, float)) \
+                    or not math.isfinite(se) or se < 0:
+                raise InputError(f"StudentReport.return_stderr must be None or a finite "
+                                 f"number >= 0; got {se!r}")
+            object.__setattr__(self, "return_stderr", float(se))
 
 
 @runtime_checkable
@@ -63,6 +79,29 @@ class Student(Protocol):
     def policy(self, edge: Edge) -> Any:
         """The current policy of ``edge`` (whatever the student's policies are)."""
         ...
+
+
+def window_stats(window: Iterable[tuple[bool, float]]) -> tuple[float, float, float | None]:
+    """Success rate, average return and its standard error over ``(success, return)`` pairs.
+
+    The standard error is None with fewer than two episodes.
+
+    Examples:
+        >>> window_stats([(True, 0.9), (False, 0.0)])
+        (0.5, 0.45, 0.45)
+        >>> window_stats([])
+        (0.0, 0.0, None)
+    """
+    items = list(window)
+    if not items:
+        return 0.0, 0.0, None
+    n = len(items)
+    rate = sum(1 for s, _ in items if s) / n
+    mean = sum(r for _, r in items) / n
+    if n < 2:
+        return rate, mean, None
+    var = sum((r - mean) ** 2 for _, r in items) / (n - 1)
+    return rate, mean, math.sqrt(var / n)
 
 
 def paper_return(steps: int | float, horizon: int | float, success: bool = True) -> float:

@@ -17,13 +17,16 @@ wasted steps that shrinks as ``p_e`` rises, a failed one runs to the horizon ``T
 Returns follow the paper's reward, ``1 - 0.9 * steps / T`` on success and 0 otherwise,
 so the average return is about ``success_rate * (1 - 0.9 * steps / T) < success_rate``.
 A ``train`` call runs whole episodes until the interactions asked for are spent, so it
-may use a little more.
+may use a little more. Like the PPO student, it reports the success rate and the
+average return of the edge's last ``window`` episodes (100 by default), kept across
+calls, so ``lgts simulate`` and ``lgts train`` give the teacher the same ``g``.
 """
 
 from __future__ import annotations
 
 import math
 import os
+from collections import deque
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -31,11 +34,11 @@ from typing import Any
 import numpy as np
 
 from lgts.curriculum.edges import resolve_edge
-from lgts.curriculum.student import Edge, StudentReport
+from lgts.curriculum.student import Edge, StudentReport, window_stats
 from lgts.errors import InputError, UnknownNameError
 
 #: Keys a student TOML file may have at the top level.
-STUDENT_KEYS = ("default", "horizon", "optimal_steps", "width", "edges")
+STUDENT_KEYS = ("default", "horizon", "optimal_steps", "width", "window", "edges")
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,7 @@ class SyntheticStudent:
         horizon: ``T``, the step limit of an episode.
         optimal_steps: the steps a perfect policy takes on every edge.
         width: the logistic's width as a fraction of the required interactions.
+        window: the episodes a report averages over (the edge's most recent).
         seed: an int seed or a numpy Generator (used as is).
 
     Examples:
@@ -80,6 +84,7 @@ class SyntheticStudent:
         horizon: int = 100,
         optimal_steps: int = 10,
         width: float = 0.1,
+        window: int = 100,
         seed: int | np.random.Generator = 0,
     ) -> None:
         _check_required("default", default)
@@ -94,6 +99,10 @@ class SyntheticStudent:
             )
         if not isinstance(width, (int, float)) or not (0.0 < width < math.inf):
             raise InputError(f"width must be a positive number; got {width!r}")
+        if not _is_int(window) or window < 1:
+            raise InputError(f"window must be an integer >= 1; got {window!r}")
+        self.window = int(window)
+        self.windows: dict[Edge, deque[tuple[bool, float]]] = {}
         self.horizon = int(horizon)
         self.optimal_steps = int(optimal_steps)
         self.width = float(width)
@@ -139,11 +148,11 @@ class SyntheticStudent:
         returns = np.where(success, 1.0 - 0.9 * lengths / horizon, 0.0)
         used = int(total[episodes - 1])
         self.spent[edge] = before + used
-        return StudentReport(
-            average_return=float(returns.mean()),
-            success_rate=float(success.mean()),
-            interactions_used=used,
-        )
+        window = self.windows.setdefault(edge, deque(maxlen=self.window))
+        window.extend(zip(success.tolist(), returns.tolist()))
+        rate, ret, se = window_stats(window)
+        return StudentReport(average_return=ret, success_rate=rate, interactions_used=used,
+                             return_stderr=se)
 
     def policy(self, edge: Edge) -> SyntheticPolicy:
         """The policy of ``edge`` as learned so far."""
@@ -154,12 +163,19 @@ class SyntheticStudent:
         """The interactions spent per edge and the RNG state, JSON-able."""
         return {
             "spent": [[src, dst, n] for (src, dst), n in self.spent.items()],
+            "windows": [[src, dst, [[bool(ok), r] for ok, r in window]]
+                        for (src, dst), window in self.windows.items()],
             "rng": self.rng.bit_generator.state,
         }
 
     def load_state_dict(self, state: Mapping[str, Any]) -> None:
         """Restore what :meth:`state_dict` returned."""
         self.spent = {(str(src), str(dst)): int(n) for src, dst, n in state["spent"]}
+        self.windows = {
+            (str(src), str(dst)): deque(((bool(ok), float(r)) for ok, r in items),
+                                        maxlen=self.window)
+            for src, dst, items in state.get("windows", [])
+        }
         self.rng.bit_generator.state = state["rng"]
 
 
@@ -172,7 +188,7 @@ def load_student(
     """Build a :class:`SyntheticStudent` from a student TOML file.
 
     The file has a top-level ``default`` (required interactions of every edge not
-    listed), optional ``horizon``, ``optimal_steps`` and ``width``, and a table
+    listed), optional ``horizon``, ``optimal_steps``, ``width`` and ``window``, and a table
     ``[edges]`` of ``"SRC -> DST" = interactions`` lines (``inf`` for an infeasible edge)::
 
         default = 20000
@@ -213,7 +229,7 @@ def load_student(
             edge = (parts[0], parts[1])
         required[edge] = _check_required(f"{where}: edge {text!r}", value)
     options: dict[str, Any] = {}
-    for key in ("horizon", "optimal_steps", "width"):
+    for key in ("horizon", "optimal_steps", "width", "window"):
         if key in data:
             options[key] = data[key]
     try:

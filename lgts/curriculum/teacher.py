@@ -13,7 +13,9 @@ tasks are the outgoing edges of the start node. Each teacher step:
 3. ``Q[e] <- alpha * g + (1 - alpha) * Q[e]``;
 4. ``e`` has converged when its policy's success rate is at least ``eta`` and its
    average return changed by less than ``mu`` since the previous step on ``e`` (so
-   convergence needs two steps on ``e``). Then ``e`` is learned, ``Q[e] = -inf``, and:
+   convergence needs two steps on ``e``; ``convergence="robust"`` compares the change
+   with ``max(mu, 2 SE)`` instead, see :meth:`Teacher.converged`). Then ``e`` is
+   learned, ``Q[e] = -inf``, and:
 
    - if ``p`` is the goal, stop: the goal is reached (edges still active stay active);
    - otherwise *discard* every edge that is not learned, lies before ``p`` on a path
@@ -22,7 +24,8 @@ tasks are the outgoing edges of the start node. Each teacher step:
      ``b`` (or ``b == p``), and no start-to-goal path that never visits ``p``
      uses ``(a, b)``; its Q becomes -inf. Such an edge only leads to ``p``, which
      the agent can now reach;
-   - activate the outgoing edges of ``p`` that are not discarded (Q = 0).
+   - activate the outgoing edges of ``p`` that are not discarded (Q = 0, the paper's;
+     ``q_init="max"`` starts them at the largest active Q instead).
 
 The run also stops when the budget of interactions is spent (``converged`` false) or
 when no task is active and the goal was not reached. Because every other edge into
@@ -318,12 +321,7 @@ class Teacher:
             average_return=g, q=self._q[edge],
         ))
         events.append(self._event("step", edge=edge, report=report))
-        converged = (
-            previous is not None
-            and report.success_rate >= self.config.eta
-            and abs(g - previous.average_return) < self.config.mu
-        )
-        if converged:
+        if self.converged(report, previous):
             self._learn(edge, events)
         if not self.finished:
             if budget is not None and self.interactions >= budget:
@@ -332,6 +330,24 @@ class Teacher:
                 self._finish("no-active-task", events)
         self._emit(events)
         return events
+
+    def converged(self, report: StudentReport, previous: StudentReport | None) -> bool:
+        """The convergence test of an edge, after ``report`` and the one before it.
+
+        ``paper``: success rate >= eta and ``|g - g_prev| < mu``. ``robust``: the same
+        with ``max(mu, 2 * SE)`` in place of ``mu``, SE the standard error of the
+        difference of the two returns (from the reports' ``return_stderr``; without
+        them, the paper's test).
+        """
+        if previous is None or report.success_rate < self.config.eta:
+            return False
+        change = abs(report.average_return - previous.average_return)
+        limit = self.config.mu
+        if self.config.convergence == "robust" and report.return_stderr is not None \
+                and previous.return_stderr is not None:
+            se = math.hypot(report.return_stderr, previous.return_stderr)
+            limit = max(limit, 2.0 * se)
+        return change < limit
 
     # -- checkpoints -----------------------------------------------------------------
     def state_dict(self, *, include_student: bool = True) -> dict[str, Any]:
@@ -361,7 +377,8 @@ class Teacher:
             "q": [self._q[e] for e in self.active],
             "edge_interactions": [self.edge_interactions[e] for e in self.graph.edges],
             "last_report": [
-                [e[0], e[1], r.average_return, r.success_rate, r.interactions_used]
+                [e[0], e[1], r.average_return, r.success_rate, r.interactions_used,
+                 r.return_stderr]
                 for e, r in self.last_report.items()
             ],
             "converged_at": [[e[0], e[1], n] for e, n in self.converged_at.items()],
@@ -407,8 +424,8 @@ class Teacher:
         self.active = [(s, d) for s, d in state["active"]]
         self._q = {edge: float(q) for edge, q in zip(self.active, state["q"])}
         self.edge_interactions = {e: int(n) for e, n in zip(order, state["edge_interactions"])}
-        self.last_report = {(s, d): StudentReport(ret, rate, used)
-                            for s, d, ret, rate, used in state["last_report"]}
+        self.last_report = {(item[0], item[1]): StudentReport(*item[2:])
+                            for item in state["last_report"]}
         self.converged_at = {(s, d): int(n) for s, d, n in state["converged_at"]}
         self.learned = [(s, d) for s, d in state["learned"]]
         self.curve = [CurvePoint(**p) for p in state["curve"]]
@@ -469,11 +486,12 @@ class Teacher:
 
     def _activate(self, edges: Iterable[Edge]) -> list[Edge]:
         added = []
+        q0 = self.config.initial_q(list(self._q.values()))
         for edge in edges:
             if self.status[edge] == "inactive":
                 self.status[edge] = "active"
                 self.active.append(edge)
-                self._q[edge] = 0.0
+                self._q[edge] = q0
                 added.append(edge)
         return added
 

@@ -47,7 +47,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.preprocessing import is_image_space, preprocess_obs
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from lgts.curriculum.student import Edge, StudentReport
+from lgts.curriculum.student import Edge, StudentReport, window_stats
 from lgts.envs.edge_task import (
     DEFAULT_CHAIN_ATTEMPTS,
     DEFAULT_HORIZON,
@@ -315,8 +315,9 @@ class PPOStudent:
                             callback=EpisodeWindow(learner.window, learner.totals))
         learner.calls += 1
         used = self.counter.count - before
-        rate, ret = window_stats(learner.window)
-        return StudentReport(average_return=ret, success_rate=rate, interactions_used=used)
+        rate, ret, se = window_stats(learner.window)
+        return StudentReport(average_return=ret, success_rate=rate, interactions_used=used,
+                             return_stderr=se)
 
     def policy(self, edge: Edge) -> EdgePolicy:
         """The chain policy of ``edge`` (its current PPO policy)."""
@@ -343,12 +344,17 @@ class PPOStudent:
         """The PPO model of ``edge`` (created on first use)."""
         return self._learner(edge).model
 
-    def chain_stats(self) -> dict[Edge, tuple[int, int]]:
-        """Edge -> (chains run, chains failed) by its environments' resets so far."""
+    def chain_stats(self) -> dict[Edge, tuple[int, int, int]]:
+        """Edge -> (chains run, chains failed, resets that gave up) of its environments.
+
+        A reset gives up after ``max_chain_attempts`` failed chains in a row; its
+        episode counts as a failed episode of the edge.
+        """
         out = {}
         for edge, learner in self.learners.items():
             envs = learner.envs
-            out[edge] = (sum(e.chain_attempts for e in envs), sum(e.chain_failures for e in envs))
+            out[edge] = (sum(e.chain_attempts for e in envs), sum(e.chain_failures for e in envs),
+                         sum(e.chain_aborts for e in envs))
         return out
 
     def episodes(self, edge: Edge) -> tuple[int, int]:
@@ -466,19 +472,6 @@ class PPOStudent:
                                max_chain_attempts=self.max_chain_attempts)
 
         return make
-
-
-def window_stats(window: Any) -> tuple[float, float]:
-    """(success rate, average return) of ``(success, return)`` pairs; (0, 0) when empty.
-
-    Examples:
-        >>> window_stats([(True, 0.9), (False, 0.0)])
-        (0.5, 0.45)
-    """
-    items = list(window)
-    if not items:
-        return 0.0, 0.0
-    return (sum(1 for s, _ in items if s) / len(items), sum(r for _, r in items) / len(items))
 
 
 def global_rng_state() -> dict[str, Any]:

@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 import lgts.envs
 from lgts.curriculum import StudentReport, Teacher, TeacherConfig
+from lgts.curriculum.student import window_stats
 from lgts.envs.edge_task import EdgeTaskEnv
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs import SubgoalGraph
@@ -21,7 +22,6 @@ from lgts.rl.student import (
     global_rng_state,
     ppo_settings,
     set_global_rng_state,
-    window_stats,
 )
 
 OUT, K2, DOOR = "At(OutsideRoom)", "Holding(Key_2)", "Unlocked(Door)"
@@ -88,7 +88,7 @@ def test_train_spends_whole_rollouts_and_reports_the_window(graph):
     learner = student.learners[(OUT, K2)]
     assert learner.model.num_timesteps == 3 * ROLLOUT
     assert 0 < len(learner.window) <= 30
-    assert (report.success_rate, report.average_return) == window_stats(learner.window)
+    assert (report.success_rate, report.average_return) == window_stats(learner.window)[:2]
     episodes, successes = student.episodes((OUT, K2))
     assert episodes >= len(learner.window) and 0 <= successes <= episodes
 
@@ -107,7 +107,7 @@ def test_chained_edges_count_the_chaining_steps(graph):
     chained = sum(e.chain_attempts for e in envs)
     assert chained >= 4  # every reset chains one step
     assert report.interactions_used == ROLLOUT + chained == student.counter.count - before
-    assert student.chain_stats()[(TRIVIAL, DOOR)] == (chained, 0)
+    assert student.chain_stats()[(TRIVIAL, DOOR)] == (chained, 0, 0)
 
 
 def test_the_teacher_drives_the_student(graph):

@@ -63,7 +63,7 @@ def test_a_run_learns_chains_evaluates_and_lays_out_its_directory(llm_json, tmp_
     assert data["interactions"] == sum(e["interactions"] for e in data["edges"])
     assert data["interactions"] == run.student.counter.count
     # chaining steps are counted: the third edge's resets run two chained edges
-    chain_attempts, _ = run.student.chain_stats()[("!Unlocked(Door)", K2)]
+    chain_attempts, _, _ = run.student.chain_stats()[("!Unlocked(Door)", K2)]
     assert chain_attempts > 0
     assert not data["converged"] and data["chain"] == [] and data["success_rate"] == 0.0
     assert edges[("!Unlocked(Door)", K2)]["status"] == "active"
