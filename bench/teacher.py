@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from lgts.loading import load_graph
 from lgts.curriculum import STRATEGIES, Teacher, TeacherConfig, load_student
+from lgts.loading import load_graph
 from lgts.resources import specs_dir
 
 

@@ -55,12 +55,11 @@ def _run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from lgts.cli._common import write_output
+    from lgts.cli.train import parse_pairs
     from lgts.curriculum import Teacher, TeacherConfig, curve_rows, load_student, result_dict
     from lgts.curriculum.strategies import make_strategy
     from lgts.errors import InputError
     from lgts.io import write_json
-
-    from lgts.cli.train import parse_pairs
 
     graph, approach = load_graph(args.graph, args.domain)
     settings = parse_pairs(args.teacher_set, "--teacher-set")
