@@ -50,6 +50,10 @@ def _run(args: argparse.Namespace) -> int:
     print(f"chain: {' -> '.join(result['chain'])}")
     print(f"success rate: {evaluation.success_rate:.3f} ({evaluation.successes}/"
           f"{evaluation.episodes} episodes, {mode}, seed {evaluation.seed})")
+    if evaluation.spec_success_rate is not None:
+        print(f"spec success rate: {evaluation.spec_success_rate:.3f} "
+              f"({evaluation.spec_successes}/{evaluation.episodes} label traces the oracle "
+              f"spec accepts)")
     for failure, count in sorted(evaluation.failures.items(), key=lambda kv: -kv[1]):
         print(f"  failed {count}x at {failure}")
     return 0

@@ -205,6 +205,9 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
     k = run.config.eval_episodes
     if data["converged"] and k:
         lines.append(f"success rate (chained, {k} episodes): {data['success_rate']:.3f}")
+        if data.get("spec_success_rate") is not None:
+            lines.append(f"spec success rate (oracle accepts the trace): "
+                         f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")

@@ -138,7 +138,7 @@ def evaluate_chain(
         run = run_chain(env, path, policies, monitors, observation, info, horizon=horizon,
                         rng=rng, counter=counter, trace=trace)
         if oracle is not None and trace is not None and oracle.accepts(trace):
-            spec_successes = (spec_successes or 0) + 1
+            spec_successes = (spec_successes or 0) + 1  # it is an int here
         if run.success:
             successes += 1
         else:

@@ -104,3 +104,39 @@ def test_imports_neither_torch_nor_stable_baselines3(doorkey, root):
             )
             assert done.returncode == 0, done.stderr
             assert json.loads(done.stderr.strip().splitlines()[-1]) == []
+
+
+def test_edges_that_can_never_succeed_are_warned_about(tmp_path, capsys):
+    # Unlocked(Door) & At(Lava) lies inside the avoid condition: that edge is empty
+    answer = tmp_path / "llm.json"
+    answer.write_text(json.dumps({"format": "lgts.llm/1", "paths": [
+        ["s", "a", "g"], ["s", "a & b", "g"], ["s", "c & lava", "g"]]}))
+    graph = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "a & b", "g"],
+                                     ["s", "c & lava", "g"]], avoid="lava")
+    assert graph.empty_edges() == [("s", "c & lava")]
+    from lgts.cli._common import warn_graph
+
+    assert warn_graph(graph) == 1
+    err = capsys.readouterr().err
+    assert "warning: edge s -> c & lava can never succeed" in err
+    assert "s -> a " not in err  # a & b implies a: no conflict there
+
+
+def test_graph_reports_ambiguous_successors(doorkey, capsys):
+    assert main(["graph", str(doorkey / "oracle.ltlf")]) == 0
+    err = capsys.readouterr().err
+    assert ("note: successors Holding(Key_1) and Holding(Key_2) of At(OutsideRoom) can hold "
+            "on the same letter") in err
+    assert "warning" not in err
+
+
+def test_the_most_specific_successor_gets_the_letter(root, capsys):
+    spec = root / "specs" / "search_rescue" / "llm.json"
+    assert main(["graph", str(spec), "--format", "json"]) == 0
+    out = capsys.readouterr()
+    tasks = {(e["src"], e["dst"]): e["task"] for e in json.loads(out.out)["edges"]}
+    both = "Extinguished(Fire) & Rescued(Survivor_1)"
+    assert tasks[("Extinguished(Fire)", both)] == (
+        f"F({both}) & G(Rescued(Survivor_1) -> {both}) & G !Rescued(Survivor_2) & "
+        f"G !(Extinguished(Fire) & Rescued(Survivor_1) & Rescued(Survivor_2)) & G !At(Fire)")
+    assert "can never succeed" not in out.err

@@ -164,3 +164,33 @@ def test_options_are_validated_with_the_file_name(tmp_path):
 def test_inf_without_graph(tmp_path):
     s = load_student(_write(tmp_path, 'default = 5\n[edges]\n"a -> b" = inf\n'))
     assert s.required == {("a", "b"): math.inf}
+
+
+def test_reports_average_the_last_window_episodes_across_calls():
+    from lgts.curriculum.student import window_stats
+
+    student = SyntheticStudent({("a", "b"): 3000}, window=30, seed=0)
+    first = student.train(("a", "b"), 5000)
+    window = student.windows[("a", "b")]
+    assert len(window) == 30  # 5000 interactions hold more than 30 episodes
+    second = student.train(("a", "b"), 50)  # a few episodes more: the window slides
+    rate, ret, se = window_stats(window)
+    assert (second.success_rate, second.average_return, second.return_stderr) == (rate, ret, se)
+    assert 0 < second.success_rate < 1 and se is not None and se > 0
+    assert first.interactions_used >= 5000
+
+
+def test_the_window_is_checkpointed(tmp_path):
+    student = SyntheticStudent(default=2000, window=20, seed=1)
+    student.train(("a", "b"), 3000)
+    state = student.state_dict()
+    again = SyntheticStudent(default=2000, window=20, seed=99)
+    again.load_state_dict(state)
+    assert again.windows == student.windows
+    assert again.train(("a", "b"), 500) == student.train(("a", "b"), 500)
+    path = tmp_path / "student.toml"
+    path.write_text("default = 1000\nwindow = 7\n")
+    assert load_student(path).window == 7
+    path.write_text("default = 1000\nwindow = 0\n")
+    with pytest.raises(InputError, match="window must be an integer >= 1"):
+        load_student(path)

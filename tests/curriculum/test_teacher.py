@@ -257,3 +257,81 @@ def test_student_must_return_a_report(ex):
 def test_graph_type_is_checked(ex):
     with pytest.raises(TypeError, match="SubgoalGraph"):
         Teacher(ex.graph.to_networkx(), ex.student(0))
+
+
+# -- the convergence test and the initial Q of new edges --------------------------------
+
+
+class NoisyStudent:
+    """Success 0.95 from the start; the return alternates by +-delta around 0.8."""
+
+    def __init__(self, delta, stderr):
+        self.delta, self.stderr, self.calls = delta, stderr, 0
+
+    def train(self, edge, interactions):
+        self.calls += 1
+        ret = 0.8 + (self.delta if self.calls % 2 else -self.delta)
+        return StudentReport(ret, 0.95, interactions, return_stderr=self.stderr)
+
+    def policy(self, edge):
+        return edge
+
+
+def _line():
+    return SubgoalGraph.from_paths([["s", "g"]])
+
+
+def test_paper_convergence_waits_for_mu_and_robust_allows_two_standard_errors():
+    paper = Teacher(_line(), NoisyStudent(0.01, 0.02), TeacherConfig(budget=50_000), seed=0)
+    assert not paper.run().converged  # |change| = 0.02 never drops under mu = 0.001
+    robust = Teacher(_line(), NoisyStudent(0.01, 0.02),
+                     TeacherConfig(budget=50_000, convergence="robust"), seed=0)
+    result = robust.run()
+    assert result.converged and result.steps == 2  # 0.02 < 2 * hypot(0.02, 0.02)
+    # a real change (0.2) beyond the noise still blocks the robust test
+    moving = Teacher(_line(), NoisyStudent(0.1, 0.02),
+                     TeacherConfig(budget=20_000, convergence="robust"), seed=0)
+    assert not moving.run().converged
+
+
+def test_robust_convergence_without_standard_errors_is_the_papers():
+    teacher = Teacher(_line(), NoisyStudent(0.01, None),
+                      TeacherConfig(budget=20_000, convergence="robust"), seed=0)
+    assert not teacher.run().converged
+
+
+def test_q_init_max_starts_new_edges_at_the_largest_active_q(ex, scripted):
+    graph = ex.graph
+    script = {(ex.q0, ex.q2): (0.9, 1.0), (ex.q0, ex.q1): (0.5, 0.5), (ex.q0, ex.q3): (0.0, 0.0)}
+    for q_init, expected in (("zero", 0.0), ("max", None), (0.25, 0.25)):
+        student = scripted(lambda e, k: script.get(e, (0.0, 0.0)))
+        teacher = Teacher(graph, student, TeacherConfig(q_init=q_init), seed=0)
+        while (ex.q2, ex.q3) not in teacher.active:
+            teacher.step()
+        q = teacher.q
+        if expected is None:
+            expected = max(v for e, v in q.items() if e in teacher.active and e[0] == ex.q0)
+            assert expected > 0
+        assert q[(ex.q2, ex.q3)] == pytest.approx(expected)
+        assert q[(ex.q2, ex.q4)] == pytest.approx(expected)
+
+
+def test_teacher_settings_are_checked():
+    with pytest.raises(InputError, match="did you mean 'robust'"):
+        TeacherConfig(convergence="robst")
+    with pytest.raises(InputError, match="did you mean 'max'"):
+        TeacherConfig(q_init="mx")
+    assert TeacherConfig(q_init="0.5").q_init == 0.5
+    with pytest.raises(InputError, match="finite"):
+        TeacherConfig(q_init=float("inf"))
+
+
+def test_the_return_standard_error_survives_a_checkpoint(ex):
+    student = ex.student()
+    teacher = Teacher(ex.graph, student, TeacherConfig(budget=60_000, convergence="robust"),
+                      seed=3)
+    teacher.run(max_steps=5)
+    state = json.loads(json.dumps(teacher.state_dict()))
+    again = Teacher.from_state(ex.graph, ex.student(), state)
+    assert again.last_report == teacher.last_report
+    assert all(r.return_stderr is not None for r in again.last_report.values())

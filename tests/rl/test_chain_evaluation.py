@@ -78,3 +78,21 @@ def test_the_chain_must_lead_from_start_to_goal(graph):
         evaluate_chain(env, graph, [K2, DOOR, GOAL], solution(env))
     with pytest.raises(InputError, match="episodes"):
         evaluate_chain(env, graph, [OUT, K2, DOOR, GOAL], solution(env), episodes=0)
+
+
+def test_spec_success_checks_the_whole_label_trace(graph):
+    from walking import DOORKEY_ORACLE
+
+    from lgts.logic import parse
+
+    env = lgts.envs.make("LgTS-DoorKey-v0", size=SIZE)
+    oracle = parse(DOORKEY_ORACLE)
+    result = evaluate_chain(env, graph, [OUT, K2, DOOR, GOAL], solution(env), episodes=5,
+                            spec=oracle)
+    assert result.spec_success_rate == 1.0 and result.to_dict()["spec_success_rate"] == 1.0
+    # a graph whose goal is the door: every chain succeeds, none satisfies the oracle
+    short = SubgoalGraph.from_paths([[OUT, K2, DOOR]], avoid="At(Lava)")
+    result = evaluate_chain(env, short, [OUT, K2, DOOR], solution(env), episodes=5, spec=oracle)
+    assert result.success_rate == 1.0 and result.spec_success_rate == 0.0
+    without = evaluate_chain(env, short, [OUT, K2, DOOR], solution(env), episodes=2)
+    assert without.spec_success_rate is None and without.spec_successes is None
