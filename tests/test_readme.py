@@ -50,6 +50,10 @@ def test_python_api_block_runs(monkeypatch):
     exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102
     assert namespace["same"] is False and len(namespace["trace"]) == 1
     assert namespace["graph_edit_distance"](namespace["llm"], namespace["oracle"]).value == 2
+    assert namespace["loaded"].approach == "agts" and namespace["loaded"].domain.name == "doorkey"
+    edge = namespace["edge"]
+    edge.reset()
+    assert edge.step(frozenset({"Holding(Key_2)", "Unlocked(Door)"})) == "success"
 
 
 def _runnable(command: str) -> bool:
