@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -32,11 +33,38 @@ def job_dir(out: Path, convergence: str, q_init: str, approach: str, seed: int) 
     return out / f"{convergence}-{q_init}-{approach}-s{seed}"
 
 
+def claim(directory: Path) -> bool:
+    """Claim a job for this process (several orchestrators may share ``--out``).
+
+    A claim whose process has died is taken over (its run is resumed).
+    """
+    path = directory.with_name(directory.name + ".claim")
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(path.read_text() or 0)
+                os.kill(pid, 0)
+                return False  # a live process owns it
+            except (ValueError, ProcessLookupError):
+                path.unlink(missing_ok=True)
+                continue
+            except PermissionError:
+                return False
+        os.write(fd, str(os.getpid()).encode())
+        os.close(fd)
+        return True
+    return False
+
+
 def run_job(out: Path, convergence: str, q_init: str, approach: str, seed: int,
             budget: int) -> tuple[str, float]:
     directory = job_dir(out, convergence, q_init, approach, seed)
     if (directory / "result.json").is_file():
         return f"{directory.name}: done already", 0.0
+    if not claim(directory):
+        return f"{directory.name}: run by another process", 0.0
     if (directory / "run.json").is_file():
         cmd = [*LGTS, "train", "--resume", str(directory), "--no-progress", "--json"]
     else:
@@ -87,10 +115,16 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--budget", type=int, default=1_500_000)
     parser.add_argument("--table-only", action="store_true")
+    parser.add_argument("--order", choices=("seed", "setting"), default="seed",
+                        help="run every setting of a seed first (seed) or every seed of a "
+                             "setting first (setting)")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     if not args.table_only:
-        grid = [(c, q, a, s) for s in args.seeds for (c, q) in SETTINGS for a in GRAPHS]
+        if args.order == "seed":
+            grid = [(c, q, a, s) for s in args.seeds for (c, q) in SETTINGS for a in GRAPHS]
+        else:
+            grid = [(c, q, a, s) for (c, q) in SETTINGS for s in args.seeds for a in GRAPHS]
         with ThreadPoolExecutor(args.jobs) as pool:
             futures = [pool.submit(run_job, args.out, c, q, a, s, args.budget)
                        for c, q, a, s in grid]
