@@ -28,6 +28,7 @@ _RUN_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     from lgts.curriculum.config import DEFAULT_BUDGET
+    from lgts.rl.rundir import APPROACHES
 
     p = sub.add_parser(
         "train",
@@ -51,7 +52,7 @@ def register(sub: Any) -> None:
     p.add_argument("--domain", metavar="DOMAIN", default=None,
                    help="the domain used to read GRAPH (default: the llm.json's 'domain' "
                         "key, or the domain.toml next to the spec)")
-    p.add_argument("--approach", choices=("lgts", "agts"), default=None,
+    p.add_argument("--approach", choices=tuple(APPROACHES), default=None,
                    help="recorded in the result (default: lgts for an llm.json, agts for "
                         "a spec)")
     p.add_argument("--teacher", metavar="NAME", default=None,
@@ -86,6 +87,9 @@ def register(sub: Any) -> None:
                    help="the run directory (default runs/APPROACH-ENV-seedS)")
     p.add_argument("--resume", metavar="DIR", default=None,
                    help="continue the run in DIR with its own settings")
+    p.add_argument("--tensorboard", metavar="DIR", default=None,
+                   help="log each edge's PPO training with stable-baselines3's TensorBoard "
+                        "logger to DIR/RUN/NN-SRC--DST (RUN: the run directory's name)")
     p.add_argument("--no-progress", action="store_true", help="draw no progress bar")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_run)
@@ -104,7 +108,7 @@ def _run(args: argparse.Namespace) -> int:
         directory = Path(args.resume)
         from lgts.rl.run import TrainingRun
 
-        run = TrainingRun.open(directory)
+        run = TrainingRun.open(directory, tensorboard=_tensorboard(args, directory))
     else:
         run, directory = _create(args)
     try:
@@ -153,7 +157,14 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
     directory = Path(args.out) if args.out else Path("runs") / default_run_name(config)
     from lgts.rl.run import TrainingRun
 
-    return TrainingRun.create(directory, config, graph), directory
+    return TrainingRun.create(directory, config, graph,
+                              tensorboard=_tensorboard(args, directory)), directory
+
+
+def _tensorboard(args: argparse.Namespace, directory: Path) -> Path | None:
+    if args.tensorboard is None:
+        return None
+    return Path(args.tensorboard) / (directory.resolve().name or "run")
 
 
 def default_run_name(config: Any) -> str:

@@ -99,10 +99,14 @@ class TrainingRun:
         directory: the run directory.
         config: the settings.
         graph: the sub-goal graph.
+        tensorboard: a folder for stable-baselines3's TensorBoard logs, one sub-folder
+            (TensorBoard run) per edge; not a setting of the run, so a resumed run may
+            log elsewhere or not at all.
     """
 
     def __init__(self, directory: str | os.PathLike[str], config: RunConfig,
-                 graph: SubgoalGraph) -> None:
+                 graph: SubgoalGraph, *,
+                 tensorboard: str | os.PathLike[str] | None = None) -> None:
         import lgts.envs
 
         self.directory = Path(directory)
@@ -117,6 +121,7 @@ class TrainingRun:
             self.make_env, graph, n_envs=config.n_envs, horizon=config.horizon,
             window=config.window, seed=int(student_seed.generate_state(1)[0] % 2**31),
             ppo_kwargs=config.ppo_kwargs, checkpoint_dir=self.directory / CHECKPOINT_DIR,
+            tensorboard_dir=tensorboard,
         )
         self.teacher: Teacher | None = None
         self.wall_s = 0.0
@@ -126,13 +131,15 @@ class TrainingRun:
     # -- building --------------------------------------------------------------------
     @classmethod
     def create(cls, directory: str | os.PathLike[str], config: RunConfig,
-               graph: SubgoalGraph | None = None) -> TrainingRun:
+               graph: SubgoalGraph | None = None, *,
+               tensorboard: str | os.PathLike[str] | None = None) -> TrainingRun:
         """Start a new run in ``directory`` (which must be empty or absent).
 
         Args:
             directory: the run directory.
             config: the settings.
             graph: the sub-goal graph; read from ``config.graph`` when None.
+            tensorboard: where the edges' TensorBoard logs go (None: nowhere).
 
         Raises:
             InputError: the directory is not empty, or a setting is bad.
@@ -144,7 +151,7 @@ class TrainingRun:
         if graph is None:
             graph, _ = load_graph(config.graph, config.domain)
         configure_torch(config.threads)
-        run = cls(directory, config, graph)
+        run = cls(directory, config, graph, tensorboard=tensorboard)
         run._check_atoms()
         run.sessions = 1
         run.teacher = Teacher(graph, run.student, config.teacher_settings(),
@@ -156,8 +163,13 @@ class TrainingRun:
         return run
 
     @classmethod
-    def open(cls, directory: str | os.PathLike[str]) -> TrainingRun:
+    def open(cls, directory: str | os.PathLike[str], *,
+             tensorboard: str | os.PathLike[str] | None = None) -> TrainingRun:
         """Open the run in ``directory`` where its last checkpoint left it.
+
+        Args:
+            directory: the run directory.
+            tensorboard: where the edges' TensorBoard logs go (None: nowhere).
 
         Raises:
             InputError: ``directory`` holds no run (no ``run.json``).
@@ -165,7 +177,7 @@ class TrainingRun:
         directory = Path(directory)
         config, graph = read_run(directory)
         configure_torch(config.threads)
-        run = cls(directory, config, graph)
+        run = cls(directory, config, graph, tensorboard=tensorboard)
         state_path = directory / CHECKPOINT_DIR / STATE_FILE
         if state_path.is_file():
             state = read_json(state_path)

@@ -189,6 +189,12 @@ class EpisodeWindow(BaseCallback):
         self.window = window
         self.totals = totals
 
+    def _on_rollout_end(self) -> None:
+        if self.window:
+            rate, ret, _ = window_stats(self.window)
+            self.logger.record("edge/success_rate", rate)
+            self.logger.record("edge/average_return", ret)
+
     def _on_step(self) -> bool:
         dones = self.locals["dones"]
         if dones.any():
@@ -250,6 +256,9 @@ class PPOStudent:
         max_chain_attempts: chaining attempts per reset (see ``EdgeTaskEnv``).
         checkpoint_dir: where :meth:`state_dict` saves models and environments.
         device: the torch device of the models.
+        tensorboard_dir: when given, each edge's model logs through stable-baselines3's
+            own TensorBoard logger to ``tensorboard_dir/NN-SRC--DST`` (one TensorBoard
+            run per edge; needs the ``tensorboard`` package).
 
     Examples:
         >>> import functools, lgts.envs
@@ -275,6 +284,7 @@ class PPOStudent:
         max_chain_attempts: int = DEFAULT_CHAIN_ATTEMPTS,
         checkpoint_dir: str | os.PathLike[str] | None = None,
         device: str = "cpu",
+        tensorboard_dir: str | os.PathLike[str] | None = None,
     ) -> None:
         for name, value in (("n_envs", n_envs), ("horizon", horizon), ("window", window)):
             if not isinstance(value, int) or isinstance(value, bool) or value < 1:
@@ -292,6 +302,9 @@ class PPOStudent:
         self.max_chain_attempts = max_chain_attempts
         self.checkpoint_dir = None if checkpoint_dir is None else Path(checkpoint_dir)
         self.device = device
+        self.tensorboard_dir = None if tensorboard_dir is None else Path(tensorboard_dir)
+        if self.tensorboard_dir is not None:
+            check_tensorboard()
         self.counter = InteractionCounter()
         #: the chain policies: the policies of the edges the teacher has learned
         self.learned: dict[Edge, EdgePolicy] = {}
@@ -421,6 +434,7 @@ class PPOStudent:
                 env.attach(self.learned, self.counter)
             model = PPO.load(self.checkpoint_dir / item["model"], env=venv, device=self.device,
                              force_reset=False)
+            self._log_to_tensorboard(model, edge)
             window: deque[tuple[bool, float]] = deque(
                 ((bool(s), float(r)) for s, r in item["window"]), maxlen=self.window)
             self.learners[edge] = EdgeLearner(
@@ -460,10 +474,23 @@ class PPOStudent:
         settings = dict(self.settings)
         policy = settings.pop("policy")
         model = PPO(policy, venv, seed=seed, device=self.device, verbose=0, **settings)
+        self._log_to_tensorboard(model, edge)
         learner = EdgeLearner(edge=edge, index=index, seed=seed, model=model, venv=venv,
                               window=deque(maxlen=self.window))
         self.learners[edge] = learner
         return learner
+
+    def _log_to_tensorboard(self, model: PPO, edge: Edge) -> None:
+        if self.tensorboard_dir is None:
+            return
+        from stable_baselines3.common.logger import configure
+
+        from lgts.rl.rundir import policy_file
+
+        name = policy_file(self._index[edge], edge).removesuffix(".zip")
+        # set once: a custom logger is kept across learn() calls (one events file per
+        # session instead of one per teacher step)
+        model.set_logger(configure(str(self.tensorboard_dir / name), ["tensorboard"]))
 
     def _env_factory(self, edge: Edge) -> Callable[[], EdgeTaskEnv]:
         def make() -> EdgeTaskEnv:
@@ -472,6 +499,19 @@ class PPOStudent:
                                max_chain_attempts=self.max_chain_attempts)
 
         return make
+
+
+def check_tensorboard() -> None:
+    """Raise a clear error when the ``tensorboard`` package, SB3's writer, is missing.
+
+    Raises:
+        InputError: ``tensorboard`` cannot be imported.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("tensorboard") is None:
+        raise InputError("--tensorboard needs the tensorboard package: "
+                         "pip install 'lgts[tensorboard]' (or pip install tensorboard)")
 
 
 def global_rng_state() -> dict[str, Any]:

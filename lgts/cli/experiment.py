@@ -1,0 +1,149 @@
+"""``lgts experiment``: run a sweep file's jobs on a process pool or a Ray cluster.
+
+The sweep file format and the jobs are described in :mod:`lgts.experiments.spec`, the
+runners and ``sweep.json`` in :mod:`lgts.experiments.runners`. Neither torch nor Ray is
+imported here: the pool's workers import torch, and Ray is imported only with ``--ray``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    """Add the ``experiment`` sub-command."""
+    p = sub.add_parser(
+        "experiment",
+        help="run a sweep of training runs (settings x graphs x approaches x seeds)",
+        description=(
+            "Run every job of the sweep FILE.toml (one job: a setting, a graph, an "
+            "approach and a seed, each with its own run directory under OUT) on a local "
+            "process pool or on a Ray cluster. Finished jobs are skipped and unfinished "
+            "ones resumed, so rerunning the same command continues an interrupted sweep."
+        ),
+        epilog="Exit status: 0 every job finished (reached its goal or spent its budget), "
+               "1 some job failed (see OUT/sweep.json; rerun to retry), 2 bad input, "
+               "130 interrupted (rerun the same command to continue).",
+    )
+    p.add_argument("file", metavar="FILE.toml", help="the sweep file")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="the sweep's folder (default runs/FILE: the sweep file's name)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="jobs at once (default: one per core; with --ray: the cluster's CPUs)")
+    p.add_argument("--ray", metavar="auto|ADDRESS", default=None,
+                   help="run the jobs as Ray tasks: 'auto' (the Ray instance on this machine, "
+                        "started if none runs) or a cluster's address (ray start --head)")
+    p.add_argument("--ray-steps", type=int, default=None, metavar="N",
+                   help="teacher steps a Ray task runs before it sends the run directory "
+                        "back (default 50)")
+    p.add_argument("--budget", type=int, default=None, metavar="N",
+                   help="the budget of every job (replaces the file's, overrides included)")
+    p.add_argument("--seeds", metavar="LIST", default=None,
+                   help="seeds instead of the file's: 0,1,2 or 0-4")
+    p.add_argument("--approaches", metavar="LIST", default=None,
+                   help="approaches instead of the file's, comma-separated")
+    p.add_argument("--tensorboard", metavar="DIR", default=None,
+                   help="TensorBoard logs: DIR/SETTING/APPROACH-GRAPH-seedS/NN-SRC--DST")
+    p.add_argument("--dry-run", action="store_true",
+                   help="list the jobs, their state and the lgts train command of each")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no status line (the line per finished job is still written)")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from lgts.errors import InputError
+    from lgts.experiments.spec import load_sweep, parse_list, parse_seeds
+
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.ray_steps is not None and args.ray is None:
+        raise InputError("--ray-steps needs --ray")
+    seeds = parse_seeds(args.seeds) if args.seeds is not None else None
+    approaches = parse_list(args.approaches, "--approaches") if args.approaches else None
+    sweep = load_sweep(args.file, budget=args.budget, seeds=seeds, approaches=approaches)
+    _check_envs(sweep)
+    jobs = sweep.jobs()
+    out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    if args.dry_run:
+        print(_dry_run(sweep, jobs, out))
+        return 0
+    if args.tensorboard is not None:
+        from lgts.rl.student import check_tensorboard
+
+        check_tensorboard()
+    from lgts.experiments.runners import (
+        DEFAULT_RAY_STEPS,
+        PoolRunner,
+        RayRunner,
+        SweepView,
+        run_sweep,
+        summarise,
+    )
+
+    header = {"file": str(args.file), "description": sweep.description, "axis": sweep.axis,
+              "settings": {s.name: {**s.to_json(), "oracle_graph": g}
+                           for s, g in zip(sweep.settings, sweep.oracle_graphs().values())}}
+    pending = sum(1 for _ in jobs)
+    if args.ray is not None:
+        runner: Any = RayRunner(args.ray, workers=args.workers,
+                                steps=args.ray_steps or DEFAULT_RAY_STEPS,
+                                tensorboard=args.tensorboard)
+    else:
+        runner = PoolRunner(min(args.workers or _cores(), max(1, pending)),
+                            tensorboard=args.tensorboard)
+    view = SweepView(runner.capacity, live=False if args.no_progress else None)
+    try:
+        records = run_sweep(jobs, out, runner, sweep=header, view=view)
+    except KeyboardInterrupt:
+        print(f"lgts experiment: continue the sweep with the same command (results in {out})",
+              file=sys.stderr)
+        raise
+    total, finished, failed = summarise(records)
+    print(f"{finished} of {total} jobs finished, {failed} failed; results in {out} "
+          f"(lgts report {out})")
+    for record in records:
+        if record["status"] != "done":
+            print(f"  failed: {record['id']}: {record['error']}")
+    return 0 if failed == 0 else 1
+
+
+def _cores() -> int:
+    from lgts.experiments.runners import default_workers
+
+    return default_workers()
+
+
+def _check_envs(sweep: Any) -> None:
+    import lgts.envs
+
+    for setting in sweep.settings:
+        try:
+            lgts.envs.make(setting.env, **dict(setting.env_kwargs)).close()
+        except TypeError as err:
+            from lgts.errors import InputError
+
+            raise InputError(f"{sweep.file}: setting {setting.name!r}: {err}") from None
+
+
+def _dry_run(sweep: Any, jobs: list[dict[str, Any]], out: Path) -> str:
+    from lgts.experiments.jobs import check_directory, job_state
+    from lgts.experiments.runners import job_command
+
+    states = {"done": "done", "started": "resume", "new": "new"}
+    lines = [f"{len(jobs)} jobs in {out} ({sweep.file})"]
+    counts: dict[str, int] = {}
+    for job in jobs:
+        directory = out / job["dir"]
+        check_directory(job, directory)
+        state = states[job_state(directory)]
+        counts[state] = counts.get(state, 0) + 1
+        budget = job["config"].get("budget")
+        lines.append(f"{state:6}  {job['id']}  (budget {budget:,})" if budget is not None
+                     else f"{state:6}  {job['id']}")
+        lines.append(f"        {job_command(job, out)}")
+    lines.append(", ".join(f"{n} {s}" for s, n in counts.items()))
+    return "\n".join(lines)
