@@ -35,6 +35,7 @@ COMMANDS = (
     "evaluate",
     "plot",
     "experiment",
+    "report",
 )
 
 

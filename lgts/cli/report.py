@@ -1,0 +1,81 @@
+"""``lgts report``: the paper's tables and figures from a sweep's run directories.
+
+Reads ``sweep.json``, ``run.json``, ``result.json``, ``curves.csv`` and ``stats.json``
+(:mod:`lgts.experiments.aggregate`); never imports torch or stable-baselines3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+from typing import Any
+
+#: File suffixes of the formats.
+SUFFIX = {"md": "md", "csv": "csv", "latex": "tex"}
+
+
+def register(sub: Any) -> None:
+    """Add the ``report`` sub-command."""
+    p = sub.add_parser(
+        "report",
+        help="tables and figures of the runs under a folder (a sweep's output)",
+        description=(
+            "For every setting of the runs under DIR: approach, interactions, success and "
+            "spec success (mean ± SD over the trials), and the graph edit distance of "
+            "the LLM graphs to the oracle graph; with -o, PNG figures of success against "
+            "interactions per approach (and against the sweep's axis, when it has one)."
+        ),
+        epilog="Exit status: 0 done, 2 bad input (no runs under DIR, too).",
+    )
+    p.add_argument("dir", metavar="DIR", help="a sweep's output folder, or any folder of runs")
+    p.add_argument("-o", "--output", metavar="OUT", default=None,
+                   help="write OUT/report.{md,csv,tex} and the figures OUT/*.png "
+                        "(default: print the table only)")
+    p.add_argument("--format", choices=tuple(SUFFIX), default="md",
+                   help="md (default: Markdown that renders on a code host), csv or latex "
+                        "(booktabs)")
+    p.add_argument("--ged-timeout", type=float, default=10.0, metavar="S",
+                   help="time limit of each graph edit distance (default 10 s)")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from lgts.cli._common import write_output
+    from lgts.errors import InputError
+    from lgts.experiments.aggregate import collect, summarise
+    from lgts.experiments.tables import render
+
+    if not args.ged_timeout > 0:
+        raise InputError(f"--ged-timeout must be positive, got {args.ged_timeout}")
+    collection = collect(args.dir)
+    summaries = summarise(collection, ged_timeout=args.ged_timeout)
+    title = f"lgts report {args.dir}"
+    if args.output is None:
+        write_output(render(summaries, args.format, title=title), None)
+        return 0
+    from lgts.experiments.figures import axis_figure, success_figure
+
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    figures: dict[str, list[str]] = {}
+    for summary in summaries:
+        if not summary.setting.runs:
+            continue
+        name = f"success-{_slug(summary.setting.name)}.png"
+        success_figure(summary, out / name)
+        figures.setdefault(summary.setting.name, []).append(name)
+    if collection.axis:
+        path = axis_figure(summaries, collection.axis, out / "axis.png")
+        if path is not None:
+            figures[""] = [path.name]
+    text = render(summaries, args.format, figures=figures, title=title)
+    report = out / f"report.{SUFFIX[args.format]}"
+    write_output(text, str(report))
+    names = [report.name] + [f for files in figures.values() for f in files]
+    print(f"wrote {', '.join(str(out / n) for n in names)}")
+    return 0
+
+
+def _slug(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "setting"

@@ -1,0 +1,384 @@
+"""Reading run directories back: per setting and approach, the paper's figures of merit.
+
+:func:`collect` finds the runs under a folder: the jobs of every ``sweep.json`` below
+it (written by ``lgts experiment``; their settings, axis values and oracle graphs come
+from it), and any other run directory (a folder holding ``result.json``), grouped by
+environment and keywords. It reads only ``run.json``, ``result.json``, ``curves.csv``
+and ``stats.json``, so committed results without models are enough;
+``spec_success_rate`` is optional in ``result.json`` and reported where present.
+
+:func:`summarise` gives, for every setting, one :class:`ApproachSummary` per approach
+(interactions, success and spec success as mean and sample standard deviation over the
+trials, a trial being one finished run) and the graph edit distance between each LLM
+graph used and the oracle graph (:class:`GEDSummary`). :func:`success_curve` turns a
+run's learning curves into the chained success estimate against interactions.
+
+Imports neither torch nor stable-baselines3.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from lgts.errors import InputError
+from lgts.io import read_json
+from lgts.rl.rundir import APPROACHES, CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
+
+SWEEP_FILE = "sweep.json"
+
+
+@dataclass
+class Run:
+    """One finished run, as read from its directory.
+
+    Attributes:
+        directory: the run directory.
+        setting: the setting it belongs to.
+        approach: its approach.
+        graph_name: the short name of its graph.
+        graph_kind: ``llm`` or ``oracle``.
+        seed: its seed.
+        result: ``result.json``.
+        stats: ``stats.json`` (empty when absent).
+        graph: the graph's JSON (from ``run.json``), when known.
+        curves: the rows of ``curves.csv`` (empty when absent).
+    """
+
+    directory: Path
+    setting: str
+    approach: str
+    graph_name: str
+    graph_kind: str
+    seed: int
+    result: dict[str, Any]
+    stats: dict[str, Any] = field(default_factory=dict)
+    graph: dict[str, Any] | None = None
+    curves: list[dict[str, Any]] = field(default_factory=list)
+
+
+@dataclass
+class SettingRuns:
+    """The runs of one setting.
+
+    Attributes:
+        name: the setting's name.
+        env: the environment id.
+        env_kwargs: its keywords.
+        axis: the setting's value on its sweep's axis, if any.
+        oracle_graph: the oracle graph's JSON, when known.
+        runs: the finished runs.
+        unfinished: the run directories of jobs that have not finished (or failed).
+    """
+
+    name: str
+    env: str = ""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    axis: float | int | None = None
+    oracle_graph: dict[str, Any] | None = None
+    runs: list[Run] = field(default_factory=list)
+    unfinished: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Collection:
+    """Everything :func:`collect` found.
+
+    Attributes:
+        root: the folder searched.
+        settings: the settings, in the order found.
+        axis: the axis name (the first sweep's that has one).
+        wall_s: the wall-clock seconds of all runs together (``stats.json``).
+    """
+
+    root: Path
+    settings: list[SettingRuns]
+    axis: str | None = None
+    wall_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Stat:
+    """A mean and a sample standard deviation over ``n`` values (SD None when n < 2).
+
+    Examples:
+        >>> Stat.of([1.0, 2.0, 3.0])
+        Stat(mean=2.0, sd=1.0, n=3)
+    """
+
+    mean: float | None
+    sd: float | None
+    n: int
+
+    @classmethod
+    def of(cls, values: Iterable[float]) -> Stat:
+        """The statistics of ``values``."""
+        items = [float(v) for v in values]
+        n = len(items)
+        if n == 0:
+            return cls(None, None, 0)
+        mean = sum(items) / n
+        sd = math.sqrt(sum((v - mean) ** 2 for v in items) / (n - 1)) if n > 1 else None
+        return cls(mean, sd, n)
+
+
+@dataclass(frozen=True)
+class ApproachSummary:
+    """One row of the paper's table.
+
+    Attributes:
+        approach: the approach.
+        interactions: interactions to the goal (the budget spent when it was not reached).
+        success: ``success_rate`` of the chained evaluation.
+        spec_success: ``spec_success_rate``, over the runs that report it.
+        trials: finished runs.
+        reached: runs that reached the goal.
+        wall_s: the mean wall-clock seconds of a run.
+    """
+
+    approach: str
+    interactions: Stat
+    success: Stat
+    spec_success: Stat
+    trials: int
+    reached: int
+    wall_s: Stat
+
+
+@dataclass(frozen=True)
+class GEDSummary:
+    """The edit distance between the LLM graphs of a setting and its oracle graph.
+
+    Attributes:
+        stat: mean and SD over the distinct LLM graphs.
+        values: graph name -> distance.
+        exact: whether every distance is proven optimal.
+    """
+
+    stat: Stat
+    values: dict[str, float]
+    exact: bool
+
+
+@dataclass(frozen=True)
+class SettingSummary:
+    """The table of one setting.
+
+    Attributes:
+        setting: the setting's runs.
+        rows: one per approach, in the order the approaches first appear.
+        ged: the LLM graphs' edit distance to the oracle graph (None: no oracle graph or
+            no LLM graph).
+    """
+
+    setting: SettingRuns
+    rows: list[ApproachSummary]
+    ged: GEDSummary | None
+
+
+def collect(root: str | os.PathLike[str]) -> Collection:
+    """Find and read every run under ``root`` (see the module docstring).
+
+    Raises:
+        InputError: ``root`` is not a folder, or holds no finished run and no sweep.
+    """
+    root = Path(root)
+    if not root.is_dir():
+        raise InputError(f"{root}: not a folder")
+    sweeps = sorted(root.rglob(SWEEP_FILE))
+    many = len(sweeps) > 1
+    settings: dict[str, SettingRuns] = {}
+    covered: set[Path] = set()
+    axis = None
+    for path in sweeps:
+        data = read_json(path)
+        if data.get("format") != "lgts.sweep/1":
+            raise InputError(f"{path}: not a sweep file (format {data.get('format')!r})")
+        base = path.parent
+        prefix = f"{base.relative_to(root).as_posix()}/" if many and base != root else ""
+        axis = axis or data.get("axis")
+        for name, info in (data.get("settings") or {}).items():
+            key = prefix + name
+            settings.setdefault(key, SettingRuns(
+                name=key, env=info.get("env", ""), env_kwargs=dict(info.get("env_kwargs") or {}),
+                axis=info.get("axis"), oracle_graph=info.get("oracle_graph")))
+        for job in data.get("jobs", []):
+            directory = base / job["dir"]
+            covered.add(directory.resolve())
+            key = prefix + job["setting"]
+            group = settings.setdefault(key, SettingRuns(name=key))
+            if not (directory / RESULT_FILE).is_file():
+                group.unfinished.append(job["dir"])
+                continue
+            group.runs.append(_read_run(directory, key, job["approach"], job["graph"],
+                                        job["graph_kind"], job["seed"]))
+    for result_path in sorted(root.rglob(RESULT_FILE)):
+        directory = result_path.parent
+        if directory.resolve() in covered:
+            continue
+        run = _loose_run(directory)
+        group = settings.setdefault(run.setting, SettingRuns(name=run.setting))
+        if run.graph is not None and run.graph_kind == "oracle" and group.oracle_graph is None:
+            group.oracle_graph = run.graph
+        if not group.env:
+            config = _config(directory)
+            group.env = config.get("env", run.result.get("env", ""))
+            group.env_kwargs = dict(config.get("env_kwargs") or {})
+        group.runs.append(run)
+    if not settings:
+        raise InputError(f"{root}: no runs (no {RESULT_FILE}) and no {SWEEP_FILE} below it")
+    wall = sum(float(r.stats.get("wall_s") or 0.0) for s in settings.values() for r in s.runs)
+    return Collection(root=root, settings=list(settings.values()), axis=axis, wall_s=wall)
+
+
+def summarise(collection: Collection, *, ged_timeout: float = 10.0) -> list[SettingSummary]:
+    """The table of every setting (see the module docstring)."""
+    out = []
+    for setting in collection.settings:
+        order: list[str] = []
+        for run in setting.runs:
+            if run.approach not in order:
+                order.append(run.approach)
+        rows = [_row(a, [r for r in setting.runs if r.approach == a]) for a in order]
+        out.append(SettingSummary(setting, rows, _ged(setting, ged_timeout)))
+    return out
+
+
+def success_curve(run: Run) -> list[tuple[int, float]]:
+    """The chained success estimate after each teacher step: ``(interactions, estimate)``.
+
+    The estimate is the best product, over the paths from the start to the goal, of the
+    latest success rates of the path's edges (an edge not trained yet counts 0), the
+    quantity ``lgts simulate`` reports as the chained estimate. A single-policy run has
+    one edge from the start to the goal, whose success rate it is.
+
+    Examples:
+        >>> rows = [{"interactions": 10, "src": "s", "dst": "k", "success_rate": 0.5},
+        ...         {"interactions": 20, "src": "k", "dst": "g", "success_rate": 0.8}]
+        >>> r = Run(Path("."), "x", "lgts", "llm", "llm", 0, {}, curves=rows)
+        >>> success_curve(r)
+        [(0, 0.0), (10, 0.0), (20, 0.4)]
+    """
+    edges, start, goal = _graph_edges(run)
+    latest: dict[tuple[str, str], float] = {}
+    points = [(0, 0.0)]
+    for row in run.curves:
+        latest[(row["src"], row["dst"])] = float(row["success_rate"])
+        points.append((int(row["interactions"]), _best_chain(edges, start, goal, latest)))
+    return points
+
+
+def _row(approach: str, runs: Sequence[Run]) -> ApproachSummary:
+    specs = [r.result["spec_success_rate"] for r in runs
+             if r.result.get("spec_success_rate") is not None]
+    return ApproachSummary(
+        approach=approach,
+        interactions=Stat.of(r.result["interactions"] for r in runs),
+        success=Stat.of(float(r.result.get("success_rate") or 0.0) for r in runs),
+        spec_success=Stat.of(specs),
+        trials=len(runs),
+        reached=sum(1 for r in runs if r.result.get("converged")),
+        wall_s=Stat.of(float(r.stats["wall_s"]) for r in runs if "wall_s" in r.stats),
+    )
+
+
+def _ged(setting: SettingRuns, timeout: float) -> GEDSummary | None:
+    if setting.oracle_graph is None:
+        return None
+    graphs: dict[str, dict[str, Any]] = {}
+    for run in setting.runs:
+        if run.graph_kind == "llm" and run.graph is not None:
+            graphs.setdefault(run.graph_name, run.graph)
+    if not graphs:
+        return None
+    from lgts.analysis.ged import graph_edit_distance
+    from lgts.graphs.subgoal import SubgoalGraph
+
+    oracle = SubgoalGraph.from_json(setting.oracle_graph, file=f"setting {setting.name}")
+    values: dict[str, float] = {}
+    exact = True
+    for name, data in graphs.items():
+        result = graph_edit_distance(SubgoalGraph.from_json(data, file=name), oracle,
+                                     timeout=timeout)
+        values[name] = float(result.value if result.value is not None else math.nan)
+        exact = exact and result.exact
+    return GEDSummary(Stat.of(values.values()), values, exact)
+
+
+def _read_run(directory: Path, setting: str, approach: str, graph_name: str, kind: str,
+              seed: int) -> Run:
+    result = read_json(directory / RESULT_FILE)
+    stats = read_json(directory / STATS_FILE) if (directory / STATS_FILE).is_file() else {}
+    graph = None
+    if (directory / RUN_FILE).is_file():
+        graph = read_json(directory / RUN_FILE).get("graph")
+    return Run(directory=directory, setting=setting, approach=approach, graph_name=graph_name,
+               graph_kind=kind, seed=int(seed), result=result, stats=stats, graph=graph,
+               curves=_curves(directory))
+
+
+def _loose_run(directory: Path) -> Run:
+    result = read_json(directory / RESULT_FILE)
+    config = _config(directory)
+    env = config.get("env", result.get("env", "?"))
+    kwargs = config.get("env_kwargs") or {}
+    setting = env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
+    approach = str(result.get("approach", config.get("approach", "?")))
+    graph_path = str(result.get("graph", config.get("graph", "")))
+    kind = APPROACHES.get(approach) or ("llm" if graph_path.endswith(".json") else "oracle")
+    return _read_run(directory, setting, approach, Path(graph_path).stem or "graph", kind,
+                     int(result.get("seed", config.get("seed", 0))))
+
+
+def _config(directory: Path) -> dict[str, Any]:
+    if (directory / RUN_FILE).is_file():
+        return dict(read_json(directory / RUN_FILE).get("config") or {})
+    return {}
+
+
+def _curves(directory: Path) -> list[dict[str, Any]]:
+    path = directory / CURVES_FILE
+    if not path.is_file():
+        return []
+    with path.open(newline="", encoding="utf-8") as fh:
+        return [{"interactions": int(row["interactions"]), "src": row["src"],
+                 "dst": row["dst"], "success_rate": float(row["success_rate"])}
+                for row in csv.DictReader(fh)]
+
+
+def _graph_edges(run: Run) -> tuple[list[tuple[str, str]], str, str]:
+    if run.graph is not None:
+        names = {n["name"] for n in run.graph.get("nodes", [])}
+        edges = [(e["src"], e["dst"]) for e in run.graph.get("edges", [])]
+        if run.graph.get("start") in names and run.graph.get("goal") in names:
+            return edges, run.graph["start"], run.graph["goal"]
+    edges = list(dict.fromkeys((r["src"], r["dst"]) for r in run.curves))
+    sources = {s for s, _ in edges}
+    targets = {d for _, d in edges}
+    start = next((s for s, _ in edges if s not in targets), edges[0][0] if edges else "")
+    goal = next((d for _, d in edges if d not in sources), edges[-1][1] if edges else "")
+    return edges, start, goal
+
+
+def _best_chain(edges: Sequence[tuple[str, str]], start: str, goal: str,
+                rates: Mapping[tuple[str, str], float]) -> float:
+    """The largest product of edge rates along a path from ``start`` to ``goal`` (a DAG)."""
+    best = {start: 1.0}
+    changed = True
+    rounds = 0
+    while changed and rounds <= len(edges) + 1:  # Bellman-Ford style; the graph is a DAG
+        changed = False
+        rounds += 1
+        for src, dst in edges:
+            if src in best:
+                value = best[src] * rates.get((src, dst), 0.0)
+                if value > best.get(dst, -1.0):
+                    best[dst] = value
+                    changed = True
+    return max(0.0, best.get(goal, 0.0)) if goal != start else 1.0
