@@ -1,9 +1,9 @@
-"""The paper's tables from :func:`lgts.experiments.aggregate.summarise`: Markdown, CSV, LaTeX.
+r"""The paper's tables from :func:`lgts.experiments.aggregate.summarise`: Markdown, CSV, LaTeX.
 
 Per setting: approach, interactions (mean ± SD), success (mean ± SD), spec success
 (mean ± SD, where the runs report it), goal reached (runs) and trials, then the graph
 edit distance between the LLM graphs and the oracle graph. Markdown renders on a code
-host (GitHub tables); LaTeX uses booktabs (``\\usepackage{booktabs}``).
+host (GitHub tables); LaTeX uses booktabs (``\usepackage{booktabs}``).
 """
 
 from __future__ import annotations
