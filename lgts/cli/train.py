@@ -28,7 +28,7 @@ _RUN_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     from lgts.curriculum.config import DEFAULT_BUDGET
-    from lgts.rl.rundir import APPROACHES
+    from lgts.loading import APPROACHES
 
     p = sub.add_parser(
         "train",

@@ -29,7 +29,8 @@ from typing import Any
 
 from lgts.errors import InputError
 from lgts.io import read_json
-from lgts.rl.rundir import APPROACHES, CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
+from lgts.loading import APPROACHES
+from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
 
 SWEEP_FILE = "sweep.json"
 

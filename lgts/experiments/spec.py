@@ -29,7 +29,7 @@ and settings of the training runs, for every job or per approach::
     axis = 10                    # this setting's value on the axis
 
 Paths are relative to the sweep file. One job is one (setting, graph, approach, seed):
-an approach that reads LLM graphs (:data:`lgts.rl.rundir.APPROACHES`) gets one job per
+an approach that reads LLM graphs (:data:`lgts.loading.APPROACHES`) gets one job per
 ``llm`` file, any other one job on the ``oracle`` graph. A job is a JSON-able dict (it
 travels to pool and Ray workers): its id, where its run directory goes under the sweep's
 output folder, its :class:`~lgts.rl.rundir.RunConfig` and its graph.
@@ -135,7 +135,8 @@ class Sweep:
             InputError: a graph does not load, or a setting lacks the graph an approach
                 reads.
         """
-        from lgts.rl.rundir import APPROACHES, RunConfig, load_graph
+        from lgts.loading import APPROACHES, load_graph
+        from lgts.rl.rundir import RunConfig
 
         loaded: dict[str, dict[str, Any]] = {}
         out = []
@@ -150,7 +151,7 @@ class Sweep:
                                      f"graph, which approach {approach!r} reads")
                 for source in sources:
                     if source.path not in loaded:
-                        graph, _ = load_graph(source.path, setting.domain)
+                        graph = load_graph(source.path, setting.domain).graph
                         loaded[source.path] = graph.to_json()
                     for seed in self.seeds:
                         values = self.run_settings(approach)
@@ -183,14 +184,15 @@ class Sweep:
 
     def oracle_graphs(self) -> dict[str, dict[str, Any] | None]:
         """Setting name -> the oracle graph's JSON (None when the setting has none)."""
-        from lgts.rl.rundir import load_graph
+        from lgts.loading import load_graph
 
         out: dict[str, dict[str, Any] | None] = {}
         for setting in self.settings:
             if setting.oracle is None:
                 out[setting.name] = None
             else:
-                out[setting.name] = load_graph(setting.oracle.path, setting.domain)[0].to_json()
+                out[setting.name] = load_graph(setting.oracle.path,
+                                               setting.domain).graph.to_json()
         return out
 
 
@@ -210,7 +212,8 @@ def load_sweep(
             approach (with the nearest valid one), or a value of the wrong kind.
     """
     from lgts.io import read_toml
-    from lgts.rl.rundir import APPROACHES, RunConfig
+    from lgts.loading import APPROACHES
+    from lgts.rl.rundir import RunConfig
 
     file = str(path)
     data = read_toml(path)

@@ -29,10 +29,6 @@ STATS_FILE = "stats.json"
 CHECKPOINT_DIR = "checkpoint"
 STATE_FILE = "state.json"
 POLICIES_DIR = "policies"
-#: The approaches a run can take, each with the graph it reads: ``"llm"`` (the graph of
-#: an llm.json proposal) or ``"oracle"`` (the graph of an LTLf spec's DFA). ``lgts
-#: train --approach`` and ``lgts experiment`` take their names from here.
-APPROACHES: dict[str, str] = {"lgts": "llm", "agts": "oracle"}
 #: The columns of ``curves.csv``.
 CURVE_COLUMNS = ("step", "interactions", "edge", "src", "dst", "edge_interactions",
                  "success_rate", "average_return", "q")
