@@ -173,7 +173,7 @@ class SettingSummary:
 
     Attributes:
         setting: the setting's runs.
-        rows: one per approach, in the order the approaches first appear.
+        rows: one per approach, in the order of :data:`lgts.loading.APPROACHES`.
         ged: the LLM graphs' edit distance to the oracle graph (None: no oracle graph or
             no LLM graph).
     """
@@ -242,10 +242,9 @@ def summarise(collection: Collection, *, ged_timeout: float = 10.0) -> list[Sett
     """The table of every setting (see the module docstring)."""
     out = []
     for setting in collection.settings:
-        order: list[str] = []
-        for run in setting.runs:
-            if run.approach not in order:
-                order.append(run.approach)
+        known = list(APPROACHES)
+        order = sorted({run.approach for run in setting.runs},
+                       key=lambda a: (known.index(a) if a in known else len(known), a))
         rows = [_row(a, [r for r in setting.runs if r.approach == a]) for a in order]
         out.append(SettingSummary(setting, rows, _ged(setting, ged_timeout)))
     return out

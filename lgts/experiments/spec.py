@@ -371,7 +371,7 @@ def _resolve(base: Path, path: str, where: str) -> str:
 
 
 def _slug(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.]+", "_", name).strip("_") or "graph"
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "graph"
 
 
 def _table(value: Any, what: str, file: str) -> dict[str, Any]:

@@ -1,0 +1,110 @@
+"""Jobs without training: run directories as bytes, settings checks, failures, the live view."""
+
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+from sweep_helpers import write_sweep
+
+from lgts.errors import InputError
+from lgts.experiments.jobs import check_directory, job_state, pack, run_job, unpack
+from lgts.experiments.runners import SweepView, job_command
+from lgts.experiments.spec import load_sweep
+
+
+def test_pack_and_unpack(tmp_path):
+    src = tmp_path / "src"
+    for name, text in {"run.json": "{}", "checkpoint/state.json": "s", "checkpoint/01-v2.zip": "m",
+                       "result.json": "r", "stats.json": "x"}.items():
+        (src / name).parent.mkdir(parents=True, exist_ok=True)
+        (src / name).write_text(text)
+    dst = tmp_path / "dst"
+    (dst / "checkpoint").mkdir(parents=True)
+    (dst / "checkpoint" / "00-v1.zip").write_text("stale")
+    unpack(pack(src), dst)
+    names = sorted(p.relative_to(dst).as_posix() for p in dst.rglob("*") if p.is_file())
+    assert names == ["checkpoint/01-v2.zip", "checkpoint/state.json", "result.json",
+                     "run.json", "stats.json"]
+    assert job_state(dst) == "done"
+    (dst / "stats.json").unlink()
+    assert job_state(dst) == "started" and job_state(tmp_path / "none") == "new"
+
+
+def test_unpack_refuses_paths_outside(tmp_path):
+    import tarfile
+
+    buffer = io.BytesIO()
+    with tarfile.open(fileobj=buffer, mode="w:gz") as tar:
+        info = tarfile.TarInfo("../evil")
+        info.size = 1
+        tar.addfile(info, io.BytesIO(b"x"))
+    with pytest.raises(ValueError, match="unsafe path"):
+        unpack(buffer.getvalue(), tmp_path / "d")
+
+
+def test_a_started_run_must_be_the_same_job(tmp_path):
+    job = load_sweep(write_sweep(tmp_path)).jobs()[0]
+    directory = tmp_path / "run"
+    check_directory(job, directory)  # absent: fine
+    directory.mkdir()
+    (directory / "junk.txt").write_text("x")
+    with pytest.raises(InputError, match="holds something other than a run"):
+        check_directory(job, directory)
+    (directory / "junk.txt").unlink()
+    other = dict(job["config"], budget=99)
+    (directory / "run.json").write_text(json.dumps({"format": "lgts.run/1", "config": other,
+                                                    "graph": job["graph"]}))
+    with pytest.raises(InputError, match=r"started with other settings: budget \(budget: 99 "
+                                         r"there, 1536 now\)"):
+        check_directory(job, directory)
+    (directory / "run.json").write_text(json.dumps({"format": "lgts.run/1",
+                                                    "config": job["config"],
+                                                    "graph": job["graph"]}))
+    check_directory(job, directory)
+
+
+def test_a_failing_job_returns_its_error(tmp_path):
+    job = load_sweep(write_sweep(tmp_path, seeds=(0,))).jobs()[0]
+    job["config"]["ppo_kwargs"] = {"no_such_keyword": 1}
+    outcome = run_job(job, tmp_path / "run")
+    assert outcome["status"] == "failed"
+    assert "no_such_keyword" in outcome["error"] and "Traceback" in outcome["traceback"]
+
+
+def test_dry_run_command(tmp_path):
+    job = load_sweep(write_sweep(tmp_path, seeds=(3,))).jobs()[0]
+    text = job_command(job, "out")
+    assert text.startswith("lgts train --env LgTS-DoorKey-v0 --graph ")
+    assert "--approach lgts --seed 3 --budget 1536 --env-kwargs size=7" in text
+    assert "--ppo n_steps=64 batch_size=64 n_epochs=2" in text
+    assert text.endswith("--out out/doorkey7/lgts-llm-seed3")
+
+
+def test_live_view_counts_and_estimates():
+    stream = io.StringIO()
+    view = SweepView(2, file=stream, live=False)
+    records = {f"j{i}": {"id": f"j{i}", "status": "queued", "budget": 1000} for i in range(4)}
+    records["j0"]["status"] = "done"
+    records["j0"]["interactions"] = 500
+    view.start(records)
+    view.started("j1")
+    view.progress("j1", 100)
+    view.progress("j1", 300)
+    assert view.counts() == {"done": 1, "running": 1, "failed": 0, "queued": 2}
+    assert view.interactions() == 800
+    assert "at most ~" in view.status_line()  # from the budgets, before any job finished
+    view.finished({"id": "j1"}, {"id": "j1", "status": "done", "interactions": 400,
+                                 "converged": True, "wall_s": 60.0})
+    view.started("j2")
+    view.finished({"id": "j2"}, {"id": "j2", "status": "failed", "error": "TypeError: x"})
+    assert view.counts() == {"done": 2, "running": 0, "failed": 1, "queued": 1}
+    assert view.time_left() == pytest.approx(30.0)  # one queued job of 60 s on 2 workers
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "1 of 4 jobs already finished"
+    assert lines[1] == "[2/4] done    j1: goal reached, 400 interactions, 1m00s"
+    assert lines[2] == "[3/4] FAILED  j2: TypeError: x"
+    view.close()
+    assert stream.getvalue().splitlines()[-1].startswith(
+        "jobs: 2 done, 0 running, 1 failed, 1 queued | 900 interactions | ~30s left")

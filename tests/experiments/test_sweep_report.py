@@ -1,0 +1,135 @@
+"""Aggregation, tables and figures of lgts report, on run directories written by hand."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+from sweep_helpers import fake_run
+
+from lgts import cli as lgts_cli
+from lgts.errors import InputError
+from lgts.experiments.aggregate import Stat, collect, success_curve, summarise
+from lgts.experiments.tables import render
+from lgts.loading import load_graph
+from lgts.resources import specs_dir
+
+LLM = load_graph(specs_dir() / "doorkey" / "llm.json").graph.to_json()
+ORACLE = load_graph(specs_dir() / "doorkey" / "oracle.ltlf").graph.to_json()
+K2, DOOR, GOAL = "Holding(Key_2)", "Unlocked(Door)", "At(Green_Goal)"
+START = "At(OutsideRoom)"
+
+
+@pytest.fixture
+def runs(tmp_path):
+    """Two settings of loose run directories: LgTS with spec success, AgTS without."""
+    root = tmp_path / "runs"
+    curve = [(1000, START, K2, 0.5), (2000, START, K2, 1.0), (3000, K2, DOOR, 0.8),
+             (4000, DOOR, GOAL, 0.5)]
+    for seed, (n, s) in enumerate([(4000, 0.9), (6000, 1.0)]):
+        fake_run(root / f"lgts-{seed}", approach="lgts", seed=seed, interactions=n, success=s,
+                 converged=True, graph=LLM, spec=s - 0.1, curves=curve)
+    for seed in range(3):
+        fake_run(root / f"agts-{seed}", approach="agts", seed=seed, interactions=10000,
+                 success=0.0, converged=False, graph=ORACLE, graph_path="oracle.ltlf")
+    fake_run(root / "big" / "lgts-0", approach="lgts", seed=0, interactions=7, success=1.0,
+             converged=True, graph=LLM, env_kwargs={"size": 10})
+    return root
+
+
+def test_tables_of_loose_runs(runs):
+    summaries = summarise(collect(runs))
+    assert [s.setting.name for s in summaries] == ["LgTS-DoorKey-v0 size=7",
+                                                   "LgTS-DoorKey-v0 size=10"]
+    small = summaries[0]
+    lgts, agts = small.rows
+    assert (lgts.approach, lgts.trials, lgts.reached) == ("lgts", 2, 2)
+    assert lgts.interactions == Stat(5000.0, math.sqrt(2e6), 2)
+    assert lgts.spec_success.n == 2 and lgts.spec_success.mean == pytest.approx(0.85)
+    assert agts.spec_success == Stat(None, None, 0)  # optional in result.json
+    assert agts.interactions == Stat(10000.0, 0.0, 3)
+    assert small.ged is not None and small.ged.values == {"llm": 2.0} and small.ged.exact
+    assert summaries[1].ged is None  # no oracle graph among its runs
+    md = render(summaries, "md")
+    assert "| lgts | 5,000 ± 1,414 | 0.95 ± 0.07 | 0.85 ± 0.07 | 2/2 | 2 |" in md
+    assert "| agts | 10,000 ± 0 | 0.00 ± 0.00 | – | 0/3 | 3 |" in md
+    assert "Graph edit distance, LLM graphs to the oracle graph: 2.00 over 1 graph(s)." in md
+    assert "| lgts | 7 | 1.00 | – | 1/1 | 1 |" in md  # one trial: no SD
+    tex = render(summaries, "latex")
+    assert "\\toprule" in tex and "\\bottomrule" in tex
+    assert "lgts & $(5.00 \\pm 1.41) \\times 10^{3}$ & $0.95 \\pm 0.07$ & $0.85 \\pm 0.07$ & 2" \
+        in tex
+    rows = render(summaries, "csv").splitlines()
+    assert rows[0].startswith("setting,env,axis,approach,trials,reached,interactions_mean")
+    assert rows[1].startswith("LgTS-DoorKey-v0 size=7,LgTS-DoorKey-v0,,lgts,2,2,5000,")
+
+
+def test_success_curve_is_the_best_chain(runs):
+    run = next(r for r in collect(runs).settings[0].runs if r.approach == "lgts")
+    # the chain Key_2 -> Door -> Goal: 1.0 * 0.8 * 0.5 once the last edge has a rate
+    assert success_curve(run) == [(0, 0.0), (1000, 0.0), (2000, 0.0), (3000, 0.0),
+                                  (4000, 0.4)]
+
+
+def test_report_writes_figures_and_sweep_settings(tmp_path, runs, capsys):
+    out = tmp_path / "report"
+    assert lgts_cli.main(["report", str(runs), "-o", str(out)]) == 0
+    text = (out / "report.md").read_text()
+    assert "![LgTS-DoorKey-v0 size=7](success-LgTS-DoorKey-v0_size_7.png)" in text
+    png = out / "success-LgTS-DoorKey-v0_size_7.png"
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert lgts_cli.main(["report", str(runs), "-o", str(out), "--format", "latex"]) == 0
+    assert (out / "report.tex").read_text().count("\\begin{table}") == 2
+
+
+def test_report_reads_sweep_json_with_an_axis(tmp_path):
+    root = tmp_path / "sweep"
+    jobs, settings = [], {}
+    for size, n in ((7, 1000), (8, 3000)):
+        name = f"size{size}"
+        settings[name] = {"name": name, "env": "LgTS-DoorKey-v0", "env_kwargs": {"size": size},
+                          "axis": size, "oracle_graph": ORACLE}
+        for seed in (0, 1):
+            d = f"{name}/lgts-llm-seed{seed}"
+            fake_run(root / d, approach="lgts", seed=seed, interactions=n + seed, success=1.0,
+                     converged=True, graph=LLM, curves=[(n, START, K2, 1.0)])
+            jobs.append({"id": d, "dir": d, "setting": name, "approach": "lgts",
+                         "graph": "llm", "graph_kind": "llm", "seed": seed, "status": "done"})
+    jobs.append({"id": "size8/agts-oracle-seed0", "dir": "size8/agts-oracle-seed0",
+                 "setting": "size8", "approach": "agts", "graph": "oracle",
+                 "graph_kind": "oracle", "seed": 0, "status": "failed"})
+    (root / "sweep.json").write_text(json.dumps({"format": "lgts.sweep/1", "axis": "grid size",
+                                                 "settings": settings, "jobs": jobs}))
+    collection = collect(root)
+    assert collection.axis == "grid size"
+    assert [s.axis for s in collection.settings] == [7, 8]
+    assert collection.settings[1].unfinished == ["size8/agts-oracle-seed0"]
+    out = tmp_path / "report"
+    assert lgts_cli.main(["report", str(root), "-o", str(out)]) == 0
+    assert (out / "axis.png").read_bytes()[:4] == b"\x89PNG"
+    text = (out / "report.md").read_text()
+    assert "![sweep](axis.png)" in text
+    assert "Not finished: 1 job(s) (size8/agts-oracle-seed0)." in text
+    assert "| lgts | 3,000 ± 1 |" in text
+
+
+def test_report_errors(tmp_path, capsys):
+    assert lgts_cli.main(["report", str(tmp_path)]) == 2
+    assert "no runs (no result.json) and no sweep.json below it" in capsys.readouterr().err
+    assert lgts_cli.main(["report", str(tmp_path / "nope")]) == 2
+    assert "nope: not a folder" in capsys.readouterr().err
+    with pytest.raises(InputError, match="not a folder"):
+        collect(tmp_path / "nope")
+
+
+def test_report_imports_no_torch(runs):
+    code = ("import sys; from lgts.cli import main;"
+            f"assert main(['report', {str(runs)!r}, '--format', 'csv']) == 0;"
+            "bad = [m for m in ('torch', 'stable_baselines3') if m in sys.modules];"
+            "assert not bad, bad")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr

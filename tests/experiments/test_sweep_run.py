@@ -1,0 +1,116 @@
+"""Sweeps end to end: the pool, Ray tasks, and a sweep killed midway and run again.
+
+Every sweep here is the same tiny one (DoorKey size 7, a trivial LLM graph and the
+doorkey oracle, two seeds, 1536 interactions), so their result files can be compared.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from sweep_helpers import write_sweep
+
+from lgts import cli as lgts_cli
+from lgts.experiments.jobs import job_state
+from lgts.io import read_json
+
+IDS = ["doorkey7/lgts-llm-seed0", "doorkey7/lgts-llm-seed1", "doorkey7/agts-oracle-seed0",
+       "doorkey7/agts-oracle-seed1"]
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def results(out: Path) -> dict[str, tuple[dict, str]]:
+    """Job id -> (result.json, curves.csv) of every job of the sweep in ``out``."""
+    return {job: (read_json(out / job / "result.json"), (out / job / "curves.csv").read_text())
+            for job in IDS}
+
+
+@pytest.fixture(scope="module")
+def sweep_file(tmp_path_factory):
+    return write_sweep(tmp_path_factory.mktemp("sweep"))
+
+
+@pytest.fixture(scope="module")
+def pool_sweep(sweep_file):
+    """The sweep on a pool of two processes, uninterrupted: the reference."""
+    out = sweep_file.parent / "pool"
+    assert lgts_cli.main(["experiment", str(sweep_file), "--out", str(out), "--workers", "2",
+                          "--no-progress"]) == 0
+    return out
+
+
+def test_pool_sweep(pool_sweep, capsys):
+    data = read_json(pool_sweep / "sweep.json")
+    assert data["format"] == "lgts.sweep/1" and data["description"] == "tiny"
+    assert [j["id"] for j in data["jobs"]] == IDS
+    assert all(j["status"] == "done" and j["error"] is None for j in data["jobs"])
+    assert data["settings"]["doorkey7"]["oracle_graph"]["goal"]
+    res = results(pool_sweep)
+    lgts0, agts0 = res[IDS[0]][0], res[IDS[2]][0]
+    assert lgts0["converged"] and lgts0["approach"] == "lgts" and lgts0["seed"] == 0
+    assert not agts0["converged"] and agts0["interactions"] == 1536
+    for job in IDS:
+        config = read_json(pool_sweep / job / "run.json")["config"]
+        assert config["threads"] is None  # torch's default for a job: one thread
+    # a rerun finds every job finished and trains nothing
+    before = {job: (pool_sweep / job / "stats.json").stat().st_mtime_ns for job in IDS}
+    assert lgts_cli.main(["experiment", str(sweep_file_of(pool_sweep)), "--out",
+                          str(pool_sweep), "--no-progress"]) == 0
+    assert "4 of 4 jobs already finished" in capsys.readouterr().err
+    assert before == {job: (pool_sweep / job / "stats.json").stat().st_mtime_ns for job in IDS}
+    # and the report reads it
+    assert lgts_cli.main(["report", str(pool_sweep)]) == 0
+    table = capsys.readouterr().out
+    assert "| agts | 1,536 ± 0 | 0.00 ± 0.00 |" in table
+
+
+def sweep_file_of(out: Path) -> Path:
+    return Path(read_json(out / "sweep.json")["file"])
+
+
+def test_ray_sweep_gives_the_same_results(sweep_file, pool_sweep, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        out, tb = tmp_path / "ray", tmp_path / "tb"
+        # three teacher steps per task: every job goes back and forth several times
+        assert lgts_cli.main(["experiment", str(sweep_file), "--out", str(out), "--ray", "auto",
+                              "--ray-steps", "3", "--tensorboard", str(tb),
+                              "--no-progress"]) == 0
+    finally:
+        ray.shutdown()
+    assert results(out) == results(pool_sweep)
+    # the workers' TensorBoard logs came back with the run directories
+    events = list((tb / "doorkey7" / "agts-oracle-seed0").glob("*/events.out.tfevents.*"))
+    assert events
+
+
+def test_killed_sweep_resumes_to_the_same_results(sweep_file, pool_sweep, tmp_path):
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "lgts", "experiment", str(sweep_file), "--out", str(out),
+               "--workers", "2", "--no-progress"]
+    process = subprocess.Popen(command, cwd=ROOT, start_new_session=True,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 300
+        agts = [out / job for job in IDS if "agts" in job]
+        # kill the sweep and its workers once an AgTS job has written its first checkpoint
+        while not any((d / "checkpoint" / "state.json").is_file() for d in agts):
+            assert process.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    assert any(job_state(d) != "done" for d in agts)  # killed midway
+    assert lgts_cli.main(["experiment", str(sweep_file), "--out", str(out), "--workers", "2",
+                          "--no-progress"]) == 0
+    assert results(out) == results(pool_sweep)
+    sessions = [read_json(d / "stats.json")["sessions"] for d in agts]
+    assert max(sessions) == 2  # at least one job was resumed, not started over

@@ -1,0 +1,109 @@
+"""Sweep files: parsing, the jobs they expand to, overrides and error messages."""
+
+from __future__ import annotations
+
+import pytest
+from sweep_helpers import write_sweep
+
+from lgts.errors import InputError, UnknownNameError
+from lgts.experiments.spec import load_sweep, parse_list, parse_seeds
+
+
+def test_jobs_of_a_sweep(tmp_path):
+    sweep = load_sweep(write_sweep(tmp_path))
+    jobs = sweep.jobs()
+    assert [j["id"] for j in jobs] == [
+        "doorkey7/lgts-llm-seed0", "doorkey7/lgts-llm-seed1",
+        "doorkey7/agts-oracle-seed0", "doorkey7/agts-oracle-seed1"]
+    first = jobs[0]
+    assert first["graph_kind"] == "llm" and jobs[2]["graph_kind"] == "oracle"
+    config = first["config"]
+    assert config["budget"] == 1536 and config["env_kwargs"] == {"size": 7}
+    assert config["ppo_kwargs"] == {"n_steps": 64, "batch_size": 64, "n_epochs": 2}
+    assert config["graph"] == str(tmp_path / "llm.json")
+    assert first["graph"]["start"] == "At(OutsideRoom)"
+
+
+def test_overrides_merge_and_command_line_replaces(tmp_path):
+    extra = """
+[overrides.agts]
+budget = 9000
+ppo_kwargs = { n_epochs = 3 }
+"""
+    path = write_sweep(tmp_path, extra=extra)
+    sweep = load_sweep(path)
+    agts = [j for j in sweep.jobs() if j["approach"] == "agts"][0]["config"]
+    assert agts["budget"] == 9000
+    assert agts["ppo_kwargs"] == {"n_steps": 64, "batch_size": 64, "n_epochs": 3}
+    small = load_sweep(path, budget=100, seeds=[5], approaches=["agts"])
+    jobs = small.jobs()
+    assert [j["id"] for j in jobs] == ["doorkey7/agts-oracle-seed5"]
+    assert jobs[0]["config"]["budget"] == 100  # --budget wins over the override
+
+
+def test_llm_graphs_with_the_same_stem_get_distinct_names(tmp_path):
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "llm.json").write_text(
+            '{"format": "lgts.llm/1", "paths": [["At(OutsideRoom)", "Holding(Key_2)"]]}')
+    sweep = load_sweep(write_sweep(tmp_path, approaches=("lgts",), seeds=(0,),
+                                   llm_paths=["a/llm.json", "b/llm.json"]))
+    assert [j["graph_name"] for j in sweep.jobs()] == ["a-llm", "b-llm"]
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    ("[train]\nn_env = 3\n", "unknown run setting 'n_env'; did you mean 'n_envs'?"),
+    ("[overrides.lgtss]\nbudget = 3\n", "unknown approach 'lgtss'; did you mean 'lgts'?"),
+    ("[overrides.lgts]\nseed = 3\n", "unknown run setting 'seed'"),
+    ("[axis]\nlabel = 'x'\n", "unknown key 'label'"),
+    ("bugdet = 3\n", "unknown key 'bugdet'; did you mean 'budget'?"),
+], ids=["train-key", "approach", "fixed-field", "axis-key", "top-key"])
+def test_unknown_names(tmp_path, extra, message):
+    path = write_sweep(tmp_path)
+    text = path.read_text()
+    if extra.startswith("["):
+        text = text.replace("[train]", extra + "\n[train]", 1) if "train" not in extra else \
+            text.replace("[train]\n", "[train]\n" + extra.split("\n", 1)[1], 1)
+    else:
+        text = extra + text
+    path.write_text(text)
+    with pytest.raises(UnknownNameError, match=message.replace("(", r"\(")):
+        load_sweep(path)
+
+
+def test_bad_values(tmp_path):
+    path = write_sweep(tmp_path)
+    with pytest.raises(UnknownNameError, match="unknown approach 'lgs'; did you mean 'lgts'"):
+        load_sweep(path, approaches=["lgs"])
+    with pytest.raises(InputError, match="seed must be an integer >= 0, got -1"):
+        load_sweep(path, seeds=[-1])
+    text = path.read_text()
+    path.write_text(text.replace('llm = ["llm.json"]', 'llm = ["missing.json"]'))
+    with pytest.raises(InputError, match="missing.json: no such file"):
+        load_sweep(path)
+    path.write_text(text.replace("n_envs = 2", "n_envs = 0"))
+    with pytest.raises(InputError, match="approach 'lgts'.*n_envs must be an integer >= 1"):
+        load_sweep(path)
+    path.write_text(text.replace("budget = 1536", "budget = = 3"))
+    with pytest.raises(InputError, match=r"tiny.toml: invalid TOML: .*line 3, column 10"):
+        load_sweep(path)
+
+
+def test_an_approach_needs_its_graph(tmp_path):
+    path = write_sweep(tmp_path)
+    path.write_text(path.read_text().replace('llm = ["llm.json"]', ""))
+    with pytest.raises(InputError, match="setting 'doorkey7' has no 'llm' graph, which "
+                                         "approach 'lgts' reads"):
+        load_sweep(path).jobs()
+    assert len(load_sweep(path, approaches=["agts"]).jobs()) == 2
+
+
+def test_lists():
+    assert parse_seeds("3") == [3]
+    assert parse_seeds("0-2, 9") == [0, 1, 2, 9]
+    with pytest.raises(InputError, match="empty range '4-2'"):
+        parse_seeds("4-2")
+    with pytest.raises(InputError, match="got 'x'"):
+        parse_seeds("x")
+    with pytest.raises(InputError, match="comma-separated"):
+        parse_list("lgts,,agts", "--approaches")
