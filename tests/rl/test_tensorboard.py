@@ -1,4 +1,4 @@
-"""``lgts train --tensorboard``: SB3's own logger, one TensorBoard run per edge, no effect on results."""
+"""``lgts train --tensorboard``: SB3's own logger, a TensorBoard run per edge, same results."""
 
 from __future__ import annotations
 
