@@ -50,7 +50,8 @@ def register(sub: Any) -> None:
     p.add_argument("--dry-run", action="store_true",
                    help="list the jobs, their state and the lgts train command of each")
     p.add_argument("--no-progress", action="store_true",
-                   help="no status line (the line per finished job is still written)")
+                   help="no status line (the line per finished job is still written; without a "
+                        "terminal the status line is a line of its own every minute)")
     p.set_defaults(func=_run)
 
 
@@ -95,7 +96,10 @@ def _run(args: argparse.Namespace) -> int:
     else:
         runner = PoolRunner(min(args.workers or _cores(), max(1, pending)),
                             tensorboard=args.tensorboard)
-    view = SweepView(runner.capacity, live=False if args.no_progress else None)
+    if args.no_progress:
+        view = SweepView(runner.capacity, live=False)
+    else:  # a status line on a terminal, else one every minute (logs of long sweeps)
+        view = SweepView(runner.capacity, every=None if sys.stderr.isatty() else 60.0)
     try:
         records = run_sweep(jobs, out, runner, sweep=header, view=view)
     except KeyboardInterrupt:

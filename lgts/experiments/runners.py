@@ -386,13 +386,16 @@ class SweepView:
         workers: jobs at once.
         file: the stream (standard error by default).
         live: redraw the status line (default: when ``file`` is a terminal).
+        every: when not ``live``, write the status line as a line of its own every
+            ``every`` seconds (None: only at the end), for logs of long sweeps.
     """
 
     def __init__(self, workers: int, *, file: IO[str] | None = None,
-                 live: bool | None = None) -> None:
+                 live: bool | None = None, every: float | None = None) -> None:
         self.workers = max(1, workers)
         self.file = file or sys.stderr
         self.live = self.file.isatty() if live is None else live
+        self.every = every
         self.records: dict[str, dict[str, Any]] = {}
         self.current: dict[str, int] = {}
         self.begun = time.perf_counter()
@@ -488,9 +491,12 @@ class SweepView:
 
     def draw(self, *, force: bool = False) -> None:
         """Redraw the status line (on a terminal, at most twice a second)."""
-        if not self.live:
-            return
         now = time.perf_counter()
+        if not self.live:
+            if self.every is not None and now - max(self._drawn, self.begun) >= self.every:
+                self._drawn = now
+                self._line(self.status_line())
+            return
         if not force and now - self._drawn < 0.5:
             return
         self._drawn = now

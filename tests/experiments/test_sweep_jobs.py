@@ -108,3 +108,17 @@ def test_live_view_counts_and_estimates():
     view.close()
     assert stream.getvalue().splitlines()[-1].startswith(
         "jobs: 2 done, 0 running, 1 failed, 1 queued | 900 interactions | ~30s left")
+
+
+def test_status_lines_in_a_log():
+    stream = io.StringIO()
+    view = SweepView(1, file=stream, live=False, every=0.0)
+    view.start({"a": {"id": "a", "status": "queued", "budget": 10}})
+    view.draw()
+    assert stream.getvalue() == "jobs: 0 done, 0 running, 0 failed, 1 queued | 0 interactions " \
+                                "| time left: -\n"
+    quiet = io.StringIO()
+    view = SweepView(1, file=quiet, live=False)
+    view.start({"a": {"id": "a", "status": "queued", "budget": 10}})
+    view.draw()
+    assert quiet.getvalue() == ""
