@@ -30,16 +30,11 @@ if TYPE_CHECKING:
     from lgts.graphs.subgoal import SubgoalGraph
     from lgts.logic.formula import Formula
 
-__all__ = ["APPROACHES", "LoadedGraph", "load_graph", "load_llm_graph", "load_spec_graph",
-           "resolve_domain"]
+__all__ = ["LoadedGraph", "load_graph", "load_llm_graph", "load_spec_graph", "resolve_domain"]
 
 #: The approach a graph file stands for, by kind of file.
 LLM_APPROACH = "lgts"
 SPEC_APPROACH = "agts"
-#: The approaches a training run can take, each with the graph it reads: ``"llm"`` (the
-#: graph of an llm.json answer) or ``"oracle"`` (the graph of an LTLf spec's DFA).
-#: ``lgts train --approach`` and ``lgts experiment`` take their names from here.
-APPROACHES: dict[str, str] = {LLM_APPROACH: "llm", SPEC_APPROACH: "oracle"}
 
 
 @dataclass(frozen=True)

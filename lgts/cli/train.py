@@ -28,7 +28,7 @@ _RUN_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     from lgts.curriculum.config import DEFAULT_BUDGET
-    from lgts.loading import APPROACHES
+    from lgts.rl.names import APPROACHES
 
     p = sub.add_parser(
         "train",
@@ -52,7 +52,7 @@ def register(sub: Any) -> None:
     p.add_argument("--domain", metavar="DOMAIN", default=None,
                    help="the domain used to read GRAPH (default: the llm.json's 'domain' "
                         "key, or the domain.toml next to the spec)")
-    p.add_argument("--approach", choices=tuple(APPROACHES), default=None,
+    p.add_argument("--approach", choices=APPROACHES, default=None,
                    help="recorded in the result (default: lgts for an llm.json, agts for "
                         "a spec)")
     p.add_argument("--teacher", metavar="NAME", default=None,

@@ -29,7 +29,7 @@ from typing import Any
 
 from lgts.errors import InputError
 from lgts.io import read_json
-from lgts.loading import APPROACHES
+from lgts.rl.names import APPROACHES, LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
 from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
 
 SWEEP_FILE = "sweep.json"
@@ -173,7 +173,7 @@ class SettingSummary:
 
     Attributes:
         setting: the setting's runs.
-        rows: one per approach, in the order of :data:`lgts.loading.APPROACHES`.
+        rows: one per approach, in the order of :data:`lgts.rl.names.APPROACHES`.
         ged: the LLM graphs' edit distance to the oracle graph (None: no oracle graph or
             no LLM graph).
     """
@@ -331,7 +331,10 @@ def _loose_run(directory: Path) -> Run:
     setting = env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
     approach = str(result.get("approach", config.get("approach", "?")))
     graph_path = str(result.get("graph", config.get("graph", "")))
-    kind = APPROACHES.get(approach) or ("llm" if graph_path.endswith(".json") else "oracle")
+    if approach in LLM_GRAPH_APPROACHES or approach in SPEC_GRAPH_APPROACHES:
+        kind = "llm" if approach in LLM_GRAPH_APPROACHES else "oracle"
+    else:  # the graph file says: an llm.json or a spec
+        kind = "llm" if graph_path.endswith(".json") else "oracle"
     return _read_run(directory, setting, approach, Path(graph_path).stem or "graph", kind,
                      int(result.get("seed", config.get("seed", 0))))
 

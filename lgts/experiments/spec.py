@@ -29,8 +29,8 @@ and settings of the training runs, for every job or per approach::
     axis = 10                    # this setting's value on the axis
 
 Paths are relative to the sweep file. One job is one (setting, graph, approach, seed):
-an approach that reads LLM graphs (:data:`lgts.loading.APPROACHES`) gets one job per
-``llm`` file, any other one job on the ``oracle`` graph. A job is a JSON-able dict (it
+an approach that reads LLM graphs (:data:`lgts.rl.names.LLM_GRAPH_APPROACHES`) gets one
+job per ``llm`` file, any other one job on the ``oracle`` graph. A job is a JSON-able dict (it
 travels to pool and Ray workers): its id, where its run directory goes under the sweep's
 output folder, its :class:`~lgts.rl.rundir.RunConfig` and its graph.
 """
@@ -135,14 +135,15 @@ class Sweep:
             InputError: a graph does not load, or a setting lacks the graph an approach
                 reads.
         """
-        from lgts.loading import APPROACHES, load_graph
+        from lgts.loading import load_graph
+        from lgts.rl.names import LLM_GRAPH_APPROACHES
         from lgts.rl.rundir import RunConfig
 
         loaded: dict[str, dict[str, Any]] = {}
         out = []
         for setting in self.settings:
             for approach in self.approaches:
-                kind = APPROACHES[approach]
+                kind = "llm" if approach in LLM_GRAPH_APPROACHES else "oracle"
                 sources = list(setting.llm) if kind == "llm" else \
                     [setting.oracle] if setting.oracle is not None else []
                 if not sources:
@@ -212,7 +213,7 @@ def load_sweep(
             approach (with the nearest valid one), or a value of the wrong kind.
     """
     from lgts.io import read_toml
-    from lgts.loading import APPROACHES
+    from lgts.rl.names import APPROACHES
     from lgts.rl.rundir import RunConfig
 
     file = str(path)
