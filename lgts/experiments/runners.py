@@ -162,11 +162,8 @@ class RayRunner:
         self.steps = steps
         self.tensorboard = None if tensorboard is None else Path(tensorboard)
         self._task = ray.remote(num_cpus=1, max_retries=0)(_ray_job)
-        self._queue = None
-        with contextlib.suppress(Exception):
-            from ray.util.queue import Queue
-
-            self._queue = Queue(actor_options={"num_cpus": 0})
+        # the tasks' progress reports: a mailbox actor they post to without waiting
+        self._queue = ray.remote(num_cpus=0)(ProgressBox).remote()
         self._pending: dict[Any, tuple[dict[str, Any], Path, float]] = {}
 
     def submit(self, job: Mapping[str, Any], directory: Path,
@@ -202,14 +199,10 @@ class RayRunner:
                 continue
             outcome["wall_s"] = time.perf_counter() - started
             outcomes.append(outcome)
-        updates = []
-        if self._queue is not None:
-            while not self._queue.empty():
-                try:
-                    updates.append(self._queue.get_nowait())
-                except Exception:  # noqa: BLE001 - ray.util.queue.Empty
-                    break
-        return outcomes, updates
+        updates: list[tuple[str, int]] = []
+        with contextlib.suppress(Exception):  # progress is best effort
+            updates = [tuple(u) for u in ray.get(self._queue.take.remote(), timeout=5)]
+        return outcomes, updates  # type: ignore[return-value]
 
     def close(self, *, cancel: bool = False) -> None:
         """Cancel pending tasks when ``cancel``; the Ray instance is left running."""
@@ -218,9 +211,24 @@ class RayRunner:
                 with contextlib.suppress(Exception):
                     self._ray.cancel(ref, force=True)
         self._pending.clear()
-        if self._queue is not None:
-            with contextlib.suppress(Exception):
-                self._queue.shutdown()
+        with contextlib.suppress(Exception):
+            self._ray.kill(self._queue)
+
+
+class ProgressBox:
+    """A mailbox (made a Ray actor by :class:`RayRunner`) for ``(job id, interactions)``."""
+
+    def __init__(self) -> None:
+        self.items: list[tuple[str, int]] = []
+
+    def put(self, item: tuple[str, int]) -> None:
+        """Add a report."""
+        self.items.append(item)
+
+    def take(self) -> list[tuple[str, int]]:
+        """The reports so far, emptying the box."""
+        items, self.items = self.items, []
+        return items
 
 
 def _ray_job(job: dict[str, Any], blob: bytes | None, steps: int, queue: Any,
@@ -235,9 +243,8 @@ def _ray_job(job: dict[str, Any], blob: bytes | None, steps: int, queue: Any,
         tb = Path(tmp) / "tensorboard" if tensorboard else None
 
         def progress(job_id: str, interactions: int) -> None:
-            if queue is not None:
-                with contextlib.suppress(Exception):
-                    queue.put_nowait((job_id, interactions))
+            with contextlib.suppress(Exception):  # fire and forget: never wait on the box
+                queue.put.remote((job_id, interactions))
 
         outcome = run_job(job, directory, tensorboard=tb, progress=progress, max_steps=steps)
         back = pack(directory) if (directory / "run.json").is_file() else None

@@ -74,14 +74,16 @@ def sweep_file_of(out: Path) -> Path:
     return Path(read_json(out / "sweep.json")["file"])
 
 
-def test_ray_sweep_gives_the_same_results(sweep_file, pool_sweep, tmp_path):
+def test_ray_sweep_gives_the_same_results(sweep_file, pool_sweep, tmp_path, monkeypatch):
     ray = pytest.importorskip("ray")
+    # Ray runs its workers at niceness 15, which starves them on a busy shared machine
+    monkeypatch.setenv("RAY_worker_niceness", "0")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         out, tb = tmp_path / "ray", tmp_path / "tb"
-        # three teacher steps per task: every job goes back and forth several times
+        # five teacher steps per task: the AgTS jobs (12 steps) go back and forth three times
         assert lgts_cli.main(["experiment", str(sweep_file), "--out", str(out), "--ray", "auto",
-                              "--ray-steps", "3", "--tensorboard", str(tb),
+                              "--ray-steps", "5", "--tensorboard", str(tb),
                               "--no-progress"]) == 0
     finally:
         ray.shutdown()
