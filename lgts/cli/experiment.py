@@ -88,13 +88,12 @@ def _run(args: argparse.Namespace) -> int:
     header = {"file": str(args.file), "description": sweep.description, "axis": sweep.axis,
               "settings": {s.name: {**s.to_json(), "oracle_graph": g}
                            for s, g in zip(sweep.settings, sweep.oracle_graphs().values())}}
-    pending = sum(1 for _ in jobs)
     if args.ray is not None:
         runner: Any = RayRunner(args.ray, workers=args.workers,
                                 steps=args.ray_steps or DEFAULT_RAY_STEPS,
                                 tensorboard=args.tensorboard)
     else:
-        runner = PoolRunner(min(args.workers or _cores(), max(1, pending)),
+        runner = PoolRunner(min(args.workers or _cores(), max(1, len(jobs))),
                             tensorboard=args.tensorboard)
     if args.no_progress:
         view = SweepView(runner.capacity, live=False)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from sweep_helpers import write_sweep
 
@@ -51,23 +53,20 @@ def test_llm_graphs_with_the_same_stem_get_distinct_names(tmp_path):
     assert [j["graph_name"] for j in sweep.jobs()] == ["a-llm", "b-llm"]
 
 
-@pytest.mark.parametrize(("extra", "message"), [
-    ("[train]\nn_env = 3\n", "unknown run setting 'n_env'; did you mean 'n_envs'?"),
-    ("[overrides.lgtss]\nbudget = 3\n", "unknown approach 'lgtss'; did you mean 'lgts'?"),
-    ("[overrides.lgts]\nseed = 3\n", "unknown run setting 'seed'"),
-    ("[axis]\nlabel = 'x'\n", "unknown key 'label'"),
-    ("bugdet = 3\n", "unknown key 'bugdet'; did you mean 'budget'?"),
-], ids=["train-key", "approach", "fixed-field", "axis-key", "top-key"])
-def test_unknown_names(tmp_path, extra, message):
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("n_envs = 2", "n_env = 2", "[train]: unknown run setting 'n_env'; did you mean 'n_envs'?"),
+    ("[train]", "[overrides.lgtss]\nbudget = 3\n[train]",
+     "[overrides]: unknown approach 'lgtss'; did you mean 'lgts'?"),
+    ("[train]", "[overrides.lgts]\nseed = 3\n[train]", "unknown run setting 'seed'"),
+    ("[train]", "[axis]\nlabel = 'x'\n[train]", "[axis]: unknown key 'label'"),
+    ("budget = 1536", "bugdet = 1536", "unknown key 'bugdet'; did you mean 'budget'?"),
+    ('name = "doorkey7"', 'name = "doorkey7"\nenvs = 1',
+     "settings[1]: unknown setting key 'envs'; did you mean 'env'?"),
+], ids=["train-key", "approach", "fixed-field", "axis-key", "top-key", "setting-key"])
+def test_unknown_names(tmp_path, old, new, message):
     path = write_sweep(tmp_path)
-    text = path.read_text()
-    if extra.startswith("["):
-        text = text.replace("[train]", extra + "\n[train]", 1) if "train" not in extra else \
-            text.replace("[train]\n", "[train]\n" + extra.split("\n", 1)[1], 1)
-    else:
-        text = extra + text
-    path.write_text(text)
-    with pytest.raises(UnknownNameError, match=message.replace("(", r"\(")):
+    path.write_text(path.read_text().replace(old, new, 1))
+    with pytest.raises(UnknownNameError, match=re.escape(message)):
         load_sweep(path)
 
 
