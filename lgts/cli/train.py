@@ -1,8 +1,10 @@
-"""``lgts train``: learn the edges of a sub-goal graph with the teacher and PPO.
+"""``lgts train``: learn the edges of a sub-goal graph with the teacher and PPO, or a baseline.
 
 LgTS when the graph is an llm.json proposal, AgTS when it is an LTLf spec (its oracle
-graph). The run directory layout, checkpoints and resume are described in
-:mod:`lgts.rl.run`. torch and stable-baselines3 are imported inside ``_run``.
+graph); ``--approach lfs|tscl|agrs|lgrs`` runs the paper's single-policy baselines
+(:mod:`lgts.rl.approaches`) on the same graph. The run directory layout, checkpoints
+and resume are described in :mod:`lgts.rl.run`. torch and stable-baselines3 are
+imported inside ``_run``.
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ _RUN_FLAGS = {
     "--n-envs": "n_envs", "--window": "window", "--ppo": "ppo", "--eval-episodes":
     "eval_episodes", "--deterministic": "deterministic", "--checkpoint-every":
     "checkpoint_every", "--threads": "threads", "--teacher-set": "teacher_set",
+    "--full-horizon": "full_horizon", "--shaping": "shaping", "--shaping-scale":
+    "shaping_scale", "--observe-monitor": "observe_monitor", "--tscl-tasks": "tscl_tasks",
 }
 
 
@@ -53,10 +57,14 @@ def register(sub: Any) -> None:
                    help="the domain used to read GRAPH (default: the llm.json's 'domain' "
                         "key, or the domain.toml next to the spec)")
     p.add_argument("--approach", choices=APPROACHES, default=None,
-                   help="recorded in the result (default: lgts for an llm.json, agts for "
-                        "a spec)")
+                   help="lgts or agts: the teacher over GRAPH's edges (default: lgts for an "
+                        "llm.json, agts for a spec); the baselines, one policy for the whole "
+                        "task: lfs (from scratch), tscl (teacher-student curriculum over the "
+                        "oracle graph's edges), agrs / lgrs (reward shaping from the oracle "
+                        "graph of a spec / the LLM graph of an llm.json)")
     p.add_argument("--teacher", metavar="NAME", default=None,
-                   help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
+                   help="epsilon-greedy (default, the paper's), ucb, thompson or progress "
+                        "(the default of tscl)")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None,
                    help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
@@ -83,6 +91,20 @@ def register(sub: Any) -> None:
                    help="teacher steps between checkpoints (10)")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default 1)")
+    p.add_argument("--full-horizon", type=int, default=None, metavar="T",
+                   help="baselines: T_full, the step limit of a whole-task episode and the T "
+                        "of its reward 1 - 0.9 t/T (default: the environment's own limit)")
+    p.add_argument("--shaping", choices=("first-visit", "potential"), default=None,
+                   help="agrs/lgrs: first-visit rewards growing as the graph distance to the "
+                        "goal shrinks (default), or potential-based gamma*phi(q')-phi(q)")
+    p.add_argument("--shaping-scale", type=float, default=None, metavar="R",
+                   help="agrs/lgrs: the shaping reward of entering the goal (1.0)")
+    p.add_argument("--observe-monitor", action="store_true", default=None,
+                   help="lfs/agrs/lgrs: show the graph automaton's state to the policy as an "
+                        "extra observation channel")
+    p.add_argument("--tscl-tasks", choices=("edges", "appendix"), default=None,
+                   help="tscl: every edge of the oracle graph (default), or the appendix's "
+                        "tasks (each sub-goal, then the target task)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="the run directory (default runs/APPROACH-ENV-seedS)")
     p.add_argument("--resume", metavar="DIR", default=None,
@@ -106,9 +128,9 @@ def _run(args: argparse.Namespace) -> int:
             raise InputError(f"--resume continues with the settings in {args.resume}/run.json; "
                              f"do not pass {', '.join(given)}")
         directory = Path(args.resume)
-        from lgts.rl.run import TrainingRun
+        from lgts.rl.approaches import open_run
 
-        run = TrainingRun.open(directory, tensorboard=_tensorboard(args, directory))
+        run = open_run(directory, tensorboard=_tensorboard(args, directory))
     else:
         run, directory = _create(args)
     try:
@@ -137,9 +159,10 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
     import lgts.envs
 
     lgts.envs.make(args.env).close()  # an unknown id fails here, with did-you-mean
-    graph, approach = load_graph(args.graph, args.domain)
+    graph, kind = load_graph(args.graph, args.domain)
     warn_graph(graph)
-    approach = args.approach or approach
+    approach = args.approach or kind
+    check_approach(args, approach, kind)
     settings: dict[str, Any] = {
         "env": args.env, "graph": args.graph, "approach": approach, "domain": args.domain,
         "env_kwargs": parse_pairs(args.env_kwargs, "--env-kwargs"),
@@ -148,23 +171,57 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
         "budget": DEFAULT_BUDGET if args.budget is None else args.budget,
         "eval_deterministic": bool(args.deterministic),
     }
+    if approach == "tscl":
+        settings["teacher"] = "progress"  # TSCL's learning-progress teacher
     for name in ("teacher", "seed", "interactions_per_step", "horizon", "n_envs", "window",
-                 "eval_episodes", "checkpoint_every", "threads"):
+                 "eval_episodes", "checkpoint_every", "threads", "full_horizon", "shaping",
+                 "shaping_scale", "observe_monitor", "tscl_tasks"):
         value = getattr(args, name)
         if value is not None:
             settings[name] = value
     config = RunConfig(**settings)
     directory = Path(args.out) if args.out else Path("runs") / default_run_name(config)
-    from lgts.rl.run import TrainingRun
+    from lgts.rl.approaches import create_run
 
-    return TrainingRun.create(directory, config, graph,
-                              tensorboard=_tensorboard(args, directory)), directory
+    return create_run(directory, config, graph,
+                      tensorboard=_tensorboard(args, directory)), directory
 
 
 def _tensorboard(args: argparse.Namespace, directory: Path) -> Path | None:
     if args.tensorboard is None:
         return None
     return Path(args.tensorboard) / (directory.resolve().name or "run")
+
+
+#: Flags that only some approaches read: flag -> (attribute, approaches).
+_APPROACH_FLAGS = {
+    "--full-horizon": ("full_horizon", ("lfs", "tscl", "agrs", "lgrs")),
+    "--shaping": ("shaping", ("agrs", "lgrs")),
+    "--shaping-scale": ("shaping_scale", ("agrs", "lgrs")),
+    "--observe-monitor": ("observe_monitor", ("lfs", "agrs", "lgrs")),
+    "--tscl-tasks": ("tscl_tasks", ("tscl",)),
+}
+
+
+def check_approach(args: argparse.Namespace, approach: str, kind: str) -> None:
+    """Refuse a graph file of the wrong kind for ``approach``, and flags it does not read.
+
+    ``kind`` is what the graph file gives: ``lgts`` (an llm.json) or ``agts`` (a spec).
+    """
+    from lgts.errors import InputError
+    from lgts.rl.names import LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
+
+    if approach in ("tscl", "agrs") and kind not in SPEC_GRAPH_APPROACHES:
+        raise InputError(f"--approach {approach} reads the oracle graph of an LTLf spec; "
+                         f"{args.graph} is an LLM proposal (use --approach lgrs for shaping "
+                         "from it, or pass the domain's oracle.ltlf)")
+    if approach == "lgrs" and kind not in LLM_GRAPH_APPROACHES:
+        raise InputError(f"--approach lgrs reads an LLM's graph (an llm.json); {args.graph} is "
+                         "an LTLf spec (use --approach agrs for shaping from its oracle graph)")
+    for flag, (name, approaches) in _APPROACH_FLAGS.items():
+        if getattr(args, name) is not None and approach not in approaches:
+            raise InputError(f"{flag} applies to --approach {', '.join(approaches)}, "
+                             f"not {approach}")
 
 
 def default_run_name(config: Any) -> str:
@@ -209,6 +266,8 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
     """The human-readable summary: the edge table, the chain, totals, where things are."""
     from lgts.cli.simulate import format_result
 
+    if not hasattr(run, "teacher"):
+        return format_policy_run(data, run, directory)
     teacher = run.teacher
     text = format_result(data, teacher=teacher.strategy.name, steps=teacher.steps,
                          reason=teacher.reason or "running")
@@ -221,6 +280,24 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
                          f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
+    lines.append(f"wall-clock time: {run.wall_s:,.0f} s")
+    lines.append(f"run directory: {directory}")
+    return "\n".join(lines)
+
+
+def format_policy_run(data: dict[str, Any], run: Any, directory: Path) -> str:
+    """The summary of a single-policy run (LFS, TSCL, AgRS, LgRS)."""
+    config = run.config
+    lines = [f"approach: {config.approach} (one policy; T_full = {run.horizon})",
+             f"reason: {run.reason}, {run.steps:,} steps",
+             f"converged: {'yes' if data['converged'] else 'no'} (goal success over the last "
+             f"{len(run.goal_window)} goal episodes: {run.goal_rate():.3f})",
+             f"interactions: {data['interactions']:,}"]
+    k = config.eval_episodes
+    if k:
+        spec = data["spec_success_rate"]
+        lines.append(f"success rate ({k} episodes from reset): {data['success_rate']:.3f}"
+                     + ("" if spec is None else f", spec success rate: {spec:.3f}"))
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")
     lines.append(f"run directory: {directory}")
     return "\n".join(lines)

@@ -59,6 +59,7 @@ from lgts.rl.rundir import (
     RESULT_FILE,
     RUN_FILE,
     RUN_FORMAT,
+    SINGLE_POLICY_APPROACHES,
     STATE_FILE,
     STATS_FILE,
     RunConfig,
@@ -399,6 +400,11 @@ def evaluate_run(
 
     directory = Path(directory)
     config, graph = read_run(directory)
+    if config.approach in SINGLE_POLICY_APPROACHES:
+        from lgts.rl.approaches import evaluate_saved_run
+
+        return evaluate_saved_run(directory, episodes=episodes, seed=seed,
+                                  deterministic=deterministic, write=write)
     result_path = directory / RESULT_FILE
     if not result_path.is_file():
         raise InputError(f"{directory}: the run has not finished (no {RESULT_FILE}); "

@@ -19,6 +19,12 @@ from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import read_json
 from lgts.rl.evaluate import DEFAULT_EPISODES
+from lgts.rl.names import (  # noqa: F401  (re-exported: the approach names live there)
+    APPROACHES,
+    LLM_GRAPH_APPROACHES,
+    SINGLE_POLICY_APPROACHES,
+    SPEC_GRAPH_APPROACHES,
+)
 
 RUN_FORMAT = "lgts.run/1"
 CHECKPOINT_FORMAT = "lgts.checkpoint/1"
@@ -41,7 +47,9 @@ class RunConfig:
     Attributes:
         env: the Gymnasium id of the labelled environment.
         graph: where the sub-goal graph came from (an llm.json or a .ltlf path).
-        approach: ``lgts`` (an LLM graph) or ``agts`` (an oracle graph); free text.
+        approach: one of :data:`APPROACHES`: ``lgts`` (an LLM graph) or ``agts`` (an
+            oracle graph) for the teacher over the graph's edges; ``lfs``, ``tscl``,
+            ``agrs`` or ``lgrs`` for the single-policy baselines (:mod:`lgts.rl.approaches`).
         env_kwargs: keywords of the environment (``{"size": 7}``).
         domain: the ``--domain`` used to read the graph, if any.
         teacher: the teacher strategy's name.
@@ -58,6 +66,17 @@ class RunConfig:
         eval_deterministic: evaluate with the most likely actions.
         checkpoint_every: teacher steps between checkpoints.
         threads: torch's thread count (None: :func:`default_threads`).
+        full_horizon: ``T_full`` of the single-policy approaches, the step limit of a
+            whole-task episode and the ``T`` of its reward ``1 - 0.9 t / T_full`` (None:
+            the environment's own step limit, written here when the run is created).
+        shaping: AgRS/LgRS's shaping, ``first-visit`` or ``potential``
+            (:mod:`lgts.graphs.shaping`).
+        shaping_scale: the shaping reward of entering the goal (``w = scale / D``).
+        observe_monitor: show the shaping graph's automaton state to the policy as an
+            extra observation channel (AgRS, LgRS, and LFS, which then tracks the
+            graph's automaton without shaping).
+        tscl_tasks: TSCL's task set, ``edges`` (every edge of the oracle graph) or
+            ``appendix`` (each sub-goal node, then the target task).
     """
 
     env: str
@@ -78,8 +97,28 @@ class RunConfig:
     eval_deterministic: bool = False
     checkpoint_every: int = 10
     threads: int | None = None
+    full_horizon: int | None = None
+    shaping: str = "first-visit"
+    shaping_scale: float = 1.0
+    observe_monitor: bool = False
+    tscl_tasks: str = "edges"
 
     def __post_init__(self) -> None:
+        if self.approach not in APPROACHES:
+            raise UnknownNameError("approach", str(self.approach), APPROACHES)
+        if self.full_horizon is not None:
+            _check_int("full_horizon", self.full_horizon, 1)
+        if self.shaping not in ("first-visit", "potential"):
+            raise UnknownNameError("shaping", str(self.shaping), ("first-visit", "potential"))
+        scale = self.shaping_scale
+        if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not scale >= 0 \
+                or scale == float("inf"):
+            raise InputError(f"shaping_scale must be a finite number >= 0, got {scale!r}")
+        if not isinstance(self.observe_monitor, bool):
+            raise InputError(f"observe_monitor must be true or false, got "
+                             f"{self.observe_monitor!r}")
+        if self.tscl_tasks not in ("edges", "appendix"):
+            raise UnknownNameError("TSCL task set", str(self.tscl_tasks), ("edges", "appendix"))
         for name in ("seed", "eval_episodes"):
             _check_int(name, getattr(self, name), 0)
         for name in ("interactions_per_step", "horizon", "n_envs", "window",

@@ -117,6 +117,24 @@ def ppo_settings(ppo_kwargs: Mapping[str, Any] | None = None) -> dict[str, Any]:
     return settings
 
 
+def build_ppo(env: Any, *, seed: int, ppo_kwargs: Mapping[str, Any] | None = None,
+              device: str = "cpu") -> PPO:
+    """The PPO model of every approach: :func:`ppo_settings` (GridCNN features) on ``env``.
+
+    LgTS and AgTS (one model per edge) and LFS, AgRS, LgRS and TSCL (one model) all
+    build their models here, so they share one configuration.
+
+    Args:
+        env: the (vectorised) environment.
+        seed: the model's seed (SB3 seeds the environment's resets with it too).
+        ppo_kwargs: overrides of :data:`DEFAULT_PPO_KWARGS`, as for :func:`ppo_settings`.
+        device: the torch device.
+    """
+    settings = ppo_settings(ppo_kwargs)
+    policy = settings.pop("policy")
+    return PPO(policy, env, seed=seed, device=device, verbose=0, **settings)
+
+
 class EdgePolicy:
     """An edge's PPO policy as a chain policy: ``policy(observation, rng) -> action``.
 
@@ -471,9 +489,7 @@ class PPOStudent:
         index = self._index[edge]
         seed = int(np.random.SeedSequence([self.seed, index]).generate_state(1)[0] % 2**31)
         venv = DummyVecEnv([self._env_factory(edge) for _ in range(self.n_envs)])
-        settings = dict(self.settings)
-        policy = settings.pop("policy")
-        model = PPO(policy, venv, seed=seed, device=self.device, verbose=0, **settings)
+        model = build_ppo(venv, seed=seed, ppo_kwargs=self.ppo_kwargs, device=self.device)
         self._log_to_tensorboard(model, edge)
         learner = EdgeLearner(edge=edge, index=index, seed=seed, model=model, venv=venv,
                               window=deque(maxlen=self.window))
