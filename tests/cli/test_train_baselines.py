@@ -1,0 +1,110 @@
+"""``lgts train --approach lfs|tscl|agrs|lgrs`` end to end through the command line."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from lgts import cli as lgts_cli
+from lgts.io import read_json
+from lgts.resources import specs_dir
+
+ROOT = Path(__file__).resolve().parents[2]
+ORACLE = specs_dir() / "doorkey" / "oracle.ltlf"
+LLM = specs_dir() / "doorkey" / "llm.json"
+SMALL = ["--env", "LgTS-DoorKey-v0", "--env-kwargs", "size=7", "--n-envs", "4",
+         "--interactions-per-step", "128", "--ppo", "n_steps=32", "batch_size=64",
+         "n_epochs=2", "--checkpoint-every", "2", "--eval-episodes", "3", "--no-progress",
+         "--full-horizon", "60"]
+
+
+@pytest.fixture
+def run_lgts(capsys):
+    def run(*args):
+        status = lgts_cli.main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        return status, out, err
+
+    return run
+
+
+@pytest.mark.parametrize(("approach", "graph", "extra"), [
+    ("lfs", ORACLE, []),
+    ("agrs", ORACLE, ["--shaping", "potential", "--observe-monitor"]),
+    ("lgrs", LLM, []),
+    ("tscl", ORACLE, ["--tscl-tasks", "appendix"]),
+], ids=["lfs", "agrs", "lgrs", "tscl"])
+def test_a_baseline_runs_from_the_command_line(run_lgts, tmp_path, approach, graph, extra):
+    out = tmp_path / "run"
+    status, stdout, err = run_lgts("train", "--approach", approach, *SMALL, *extra,
+                                   "--graph", graph, "--budget", 600, "--out", out)
+    assert status == 1, err  # a few hundred interactions do not converge
+    data = read_json(out / "result.json")
+    assert data["approach"] == approach and data["interactions"] == 640
+    assert f"approach: {approach} (one policy; T_full = 60)" in stdout
+    assert "success rate (3 episodes from reset)" in stdout
+    config = read_json(out / "run.json")["config"]
+    assert config["approach"] == approach
+    if approach == "tscl":
+        assert config["teacher"] == "progress" and config["tscl_tasks"] == "appendix"
+        tasks = read_json(out / "stats.json")["tasks"]
+        assert [t["task"] for t in tasks] == ["Holding(Key_1)", "Holding(Key_2)",
+                                              "Unlocked(Door)", "target"]
+    if approach == "agrs":
+        assert config["shaping"] == "potential" and config["observe_monitor"] is True
+
+
+def test_a_killed_baseline_resumes_to_the_same_result(run_lgts, tmp_path):
+    args = ["train", "--approach", "agrs", *SMALL, "--graph", ORACLE, "--budget", 2500]
+    status, _, err = run_lgts(*args, "--out", tmp_path / "whole")
+    assert status == 1, err
+    out = tmp_path / "killed"
+    state = out / "checkpoint" / "state.json"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "from lgts.cli import run; run()", *map(str, args), "--out",
+         str(out)], env=env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 120
+        while not state.is_file() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert state.is_file(), proc.stderr.read().decode() if proc.poll() is not None else ""
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait()
+        proc.stderr.close()
+    assert proc.returncode == -signal.SIGKILL
+    assert not (out / "result.json").exists()
+    saved = read_json(state)
+    assert 0 < saved["interactions"] < 2500
+    status, _, err = run_lgts("train", "--resume", out, "--no-progress")
+    assert status == 1, err
+    assert read_json(out / "result.json") == read_json(tmp_path / "whole" / "result.json")
+    assert (out / "curves.csv").read_text() == (tmp_path / "whole" / "curves.csv").read_text()
+    assert read_json(out / "stats.json")["sessions"] == 2
+
+
+def test_the_wrong_graph_or_flag_exits_2(run_lgts, tmp_path):
+    base = ["train", "--env", "LgTS-DoorKey-v0", "--no-progress"]
+    status, _, err = run_lgts(*base, "--approach", "agrs", "--graph", LLM, "--out", tmp_path / "a")
+    assert status == 2 and "oracle graph of an LTLf spec" in err and "lgrs" in err
+    status, _, err = run_lgts(*base, "--approach", "tscl", "--graph", LLM, "--out", tmp_path / "b")
+    assert status == 2 and "oracle graph" in err
+    status, _, err = run_lgts(*base, "--approach", "lgrs", "--graph", ORACLE,
+                              "--out", tmp_path / "c")
+    assert status == 2 and "an llm.json" in err and "agrs" in err
+    status, _, err = run_lgts(*base, "--approach", "lfs", "--graph", ORACLE, "--shaping",
+                              "potential", "--out", tmp_path / "d")
+    assert status == 2 and "--shaping applies to --approach agrs, lgrs" in err
+    status, _, err = run_lgts(*base, "--approach", "agts", "--graph", ORACLE, "--tscl-tasks",
+                              "edges", "--out", tmp_path / "e")
+    assert status == 2 and "--tscl-tasks applies to --approach tscl" in err
+    status, _, err = run_lgts("train", "--resume", tmp_path / "f", "--shaping", "potential")
+    assert status == 2 and "do not pass --shaping" in err
+    assert not any((tmp_path / name).exists() for name in "abcde")
