@@ -109,6 +109,7 @@ _LAZY = {
     "LabellingWrapper": "lgts.envs.labelling",
     "EdgeTaskEnv": "lgts.envs.edge_task",
     "InteractionCounter": "lgts.envs.edge_task",
+    "TaskEnv": "lgts.envs.task_env",
     "label_trace": "lgts.envs.labelling",
 }
 

@@ -7,6 +7,9 @@
 - :class:`~lgts.rl.run.TrainingRun`, :class:`~lgts.rl.run.RunConfig`: runs with
   checkpoints and resume (``lgts train``), :func:`~lgts.rl.run.evaluate_run`
   (``lgts evaluate``); :func:`~lgts.rl.plot.plot_curves` (``lgts plot``).
+- :class:`~lgts.rl.approaches.PolicyRun`: the single-policy baselines LFS, TSCL, AgRS
+  and LgRS as runs of the same kind; :func:`~lgts.rl.approaches.create_run` and
+  :func:`~lgts.rl.approaches.open_run` for any approach (:data:`lgts.rl.names.APPROACHES`).
 
 Names load lazily: ``import lgts.rl`` imports neither torch nor stable-baselines3.
 """
@@ -30,6 +33,10 @@ _LAZY = {
     "read_run": "lgts.rl.rundir",
     "plot_curves": "lgts.rl.plot",
     "TeacherProgress": "lgts.rl.progress",
+    "PolicyRun": "lgts.rl.approaches",
+    "create_run": "lgts.rl.approaches",
+    "open_run": "lgts.rl.approaches",
+    "build_ppo": "lgts.rl.student",
 }
 
 __all__, __getattr__, __dir__ = lazy_attributes(__name__, _LAZY)
