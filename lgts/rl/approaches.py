@@ -57,7 +57,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 
 from lgts.curriculum.result import CurriculumResult, EdgeRecord, result_dict
 from lgts.curriculum.strategies import TeacherStrategy, make_strategy
-from lgts.curriculum.student import StudentReport
+from lgts.curriculum.student import StudentReport, window_stats
 from lgts.envs.edge_task import InteractionCounter
 from lgts.envs.labelling import PROPOSITIONS
 from lgts.envs.task_env import Task, TaskEnv, env_step_limit, tscl_tasks, whole_task
@@ -89,7 +89,6 @@ from lgts.rl.student import (
     build_ppo,
     global_rng_state,
     set_global_rng_state,
-    window_stats,
 )
 
 __all__ = ["PolicyRun", "create_run", "evaluate_policy", "evaluate_saved_run", "open_run"]
@@ -374,12 +373,12 @@ class PolicyRun:
         used = self.interactions - before
         self.task_interactions[task] += used
         self.trained[task] = True
-        rate, ret = window_stats(self.windows[task])
+        rate, ret, stderr = window_stats(self.windows[task])
         alpha = self.teacher_config.alpha
         self.q[task] = alpha * ret + (1.0 - alpha) * self.q[task]
         if self.strategy is not None:
-            self.strategy.observe(self._keys()[task], StudentReport(ret, rate, max(used, 1)),
-                                  self.task_interactions[task])
+            report = StudentReport(ret, rate, max(used, 1), stderr)
+            self.strategy.observe(self._keys()[task], report, self.task_interactions[task])
         t = self.tasks[task]
         self.curve.append({
             "step": self.steps, "interactions": self.interactions, "edge": t.name,
@@ -525,7 +524,7 @@ class PolicyRun:
         """The goal task the evaluation plays: the one with the best window (first on ties)."""
         best, pick = -1.0, self.goal_tasks[0]
         for i in self.goal_tasks:
-            rate, _ = window_stats(self.windows[i])
+            rate = window_stats(self.windows[i])[0]
             if rate > best:
                 best, pick = rate, i
         return pick
