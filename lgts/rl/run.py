@@ -108,6 +108,10 @@ class TrainingRun:
     def __init__(self, directory: str | os.PathLike[str], config: RunConfig,
                  graph: SubgoalGraph, *,
                  tensorboard: str | os.PathLike[str] | None = None) -> None:
+        if config.approach in SINGLE_POLICY_APPROACHES:
+            raise InputError(f"approach {config.approach!r} trains one policy, not the teacher "
+                             "over the graph's edges: run it with "
+                             "lgts.rl.approaches.create_run / open_run")
         import lgts.envs
 
         self.directory = Path(directory)

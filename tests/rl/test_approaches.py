@@ -218,3 +218,8 @@ def test_curves_have_the_shared_columns(tmp_path):
         header = next(csv.reader(fh))
     assert header == ["step", "interactions", "edge", "src", "dst", "edge_interactions",
                       "success_rate", "average_return", "q"]
+
+
+def test_a_training_run_refuses_a_single_policy_approach(tmp_path):
+    with pytest.raises(InputError, match="create_run"):
+        TrainingRun.create(tmp_path / "run", config("lfs"))
