@@ -138,14 +138,19 @@ def _train(job: Mapping[str, Any], directory: Path, tensorboard: Any,
            progress: Callable[[str, int], Any] | None, max_steps: int | None,
            interval: float) -> dict[str, Any] | None:
     from lgts.graphs.subgoal import SubgoalGraph
-    from lgts.rl.run import TrainingRun
+    from lgts.rl.approaches import PolicyRun, create_run, open_run
 
     if (directory / RUN_FILE).is_file():
-        run = TrainingRun.open(directory, tensorboard=tensorboard)
+        run = open_run(directory, tensorboard=tensorboard)
     else:
         config = RunConfig.from_dict(job["config"])
         graph = SubgoalGraph.from_json(job["graph"], file=f"job {job['id']}")
-        run = TrainingRun.create(directory, config, graph, tensorboard=tensorboard)
+        run = create_run(directory, config, graph, tensorboard=tensorboard)
+    if isinstance(run, PolicyRun):  # a single policy: no teacher events to follow
+        data = run.run(progress=False, max_steps=max_steps)
+        if progress is not None:
+            progress(job["id"], int(run.interactions))
+        return data
     callbacks = []
     if progress is not None:
         last = [0.0]
