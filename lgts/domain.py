@@ -42,9 +42,10 @@ from pathlib import Path
 from typing import Any
 
 from lgts.errors import InputError, SpecSyntaxError, UnknownNameError
-from lgts.io import read_toml
+from lgts.io import read_text, read_toml
 from lgts.logic import formula as F
 from lgts.logic.printer import to_string
+from lgts.validate import check_int
 
 #: The keys a ``domain.toml`` may have; the first group is required.
 REQUIRED_KEYS = ("sentence", "entities", "predicates", "start", "goal", "n")
@@ -53,6 +54,9 @@ OPTIONAL_KEYS = ("name", "avoid", "synonyms", "entity_types", "types")
 #: Words a name may not be: the formula keywords and the answer grammar's words.
 RESERVED = F.KEYWORDS | {"and", "not", "AND", "NOT"}
 
+#: The most paths a domain's ``n`` (or ``-n``) may ask for: the prompt lists one line
+#: per path, and more than this many distinct paths is no sub-goal graph to train on.
+MAX_PATHS = 1000
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _WORD = re.compile(r"[A-Za-z0-9]+\Z")
 
@@ -232,7 +236,7 @@ def load_domain(name_or_path: str | os.PathLike[str] | Domain) -> Domain:
         return name_or_path
     path = resolve_domain_file(name_or_path)
     data = read_toml(path)
-    return _DomainReader(path, path.read_text(encoding="utf-8"), data).build()
+    return _DomainReader(path, read_text(path), data).build()
 
 
 class _DomainReader:
@@ -286,8 +290,10 @@ class _DomainReader:
         if clash:
             raise self.fail("predicates", f"{sorted(clash)[0]!r} is both an entity and a predicate")
         n = data["n"]
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise self.fail("n", f"must be a positive integer, got {n!r}")
+        try:
+            check_int("", n, low=1, high=MAX_PATHS)
+        except InputError as err:
+            raise self.fail("n", str(err)) from None
         entity_types = self._entity_types(entities)
         types, entries = self._types(entities, predicates, entity_types)
         synonyms = self._synonyms(entities, predicates)

@@ -20,6 +20,10 @@ class InputError(LgtsError, ValueError):
     """A file or value given by the user is malformed or inconsistent."""
 
 
+class OutputError(InputError):
+    """A file cannot be written (a directory, a full disk, a missing permission, ...)."""
+
+
 class SpecSyntaxError(InputError):
     """A formula, spec file or LLM answer does not parse.
 

@@ -183,8 +183,11 @@ BAD = [
     (GOOD.replace('"At(Room)"', '"F At(Room)"'), InputError, "must be propositional"),
     (GOOD.replace('"At(Room)"', '"At(Room) &"'), InputError,
      r"key 'start'.*unexpected end of input"),
-    (GOOD.replace("n = 2", "n = 0"), InputError, r"domain.toml:6: key 'n': must be a positive"),
-    (GOOD.replace("n = 2", 'n = "2"'), InputError, "key 'n': must be a positive integer"),
+    (GOOD.replace("n = 2", "n = 0"), InputError,
+     r"domain.toml:6: key 'n': must be an integer in \[1, 1000\], got 0"),
+    (GOOD.replace("n = 2", 'n = "2"'), InputError, "key 'n': must be an integer in"),
+    (GOOD.replace("n = 2", "n = 99999999999999999999999"), InputError,
+     "key 'n': must be an integer in .*, got an integer of 23 digits"),
     (GOOD.replace('"Key", "Room"', '"Key", "F"'), InputError, "'F' is a reserved word"),
     (GOOD.replace('"Key", "Room"', '"Key", "Key"'), InputError, "'Key' is listed twice"),
     (GOOD.replace('"Key", "Room"', '"Key", "my room"'), InputError, "is not a name"),
@@ -208,7 +211,8 @@ BAD = [
 
 @pytest.mark.parametrize("text,error,message", BAD, ids=[
     "unknown-key", "missing-key", "unknown-atom", "start-not-conjunction", "temporal-start",
-    "syntax", "n-zero", "n-string", "reserved", "twice", "not-a-name", "entity-and-predicate",
+    "syntax", "n-zero", "n-string", "n-huge", "reserved", "twice", "not-a-name",
+    "entity-and-predicate",
     "types-unknown-predicate", "types-unknown-entity", "entity-types-unknown",
     "synonym-unknown-word", "synonym-clash", "types-not-table", "toml-syntax",
     "avoid-unknown-atom"])

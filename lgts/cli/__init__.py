@@ -9,13 +9,20 @@ Exit statuses: 0 success, 1 a negative answer (not equivalent, trace rejected, g
 not reached), 2 bad input (printed without a traceback), 3 an internal inconsistency
 (``lgts check``: the DFA and the direct semantics disagree, which is a bug to report),
 130 interrupted.
+
+Anything a command raises that is not one of lgts' own errors is still printed as one
+line (its type and message) with exit status 2; ``--debug`` (before or after the
+sub-command) prints the traceback instead. Standard output is flushed before the exit
+status is decided, so output lost to a full device or a closed pipe is an error too.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+import traceback
 from collections.abc import Sequence
 
 from lgts.errors import LgtsError
@@ -52,11 +59,16 @@ def build_parser() -> argparse.ArgumentParser:
     from lgts import __version__
 
     parser.add_argument("--version", action="version", version=f"lgts {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="print the traceback of an unexpected error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMANDS:
         module = importlib.import_module(f"lgts.cli.{name}")
         module.register(sub)
+    for command in sub.choices.values():
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                             help="print the traceback of an unexpected error")
     return parser
 
 
@@ -64,20 +76,83 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    name = f"lgts {args.command}"
     try:
-        return int(args.func(args) or 0)
-    except LgtsError as err:
-        print(f"lgts {args.command}: error: {err}", file=sys.stderr)
-        return 2
-    except FileNotFoundError as err:
-        print(f"lgts {args.command}: error: {err.filename or err}: no such file", file=sys.stderr)
-        return 2
-    except IsADirectoryError as err:
-        print(f"lgts {args.command}: error: {err.filename}: is a directory", file=sys.stderr)
-        return 2
+        status = int(args.func(args) or 0)
+        _flush_stdout()
+        return status
     except KeyboardInterrupt:
-        print(f"lgts {args.command}: interrupted", file=sys.stderr)
+        print(f"{name}: interrupted", file=sys.stderr)
         return 130
+    except Exception as err:  # noqa: BLE001 - the last-resort handler of the CLI
+        if args.debug and not isinstance(err, LgtsError):
+            traceback.print_exc()
+        _quiet_stdout()
+        print(f"{name}: error: {describe_error(err)}", file=sys.stderr)
+        if args.debug and isinstance(err, LgtsError):
+            traceback.print_exc()
+        return 2
+
+
+def describe_error(err: BaseException) -> str:
+    """One line (or, for a syntax error, its caret context) saying what went wrong.
+
+    lgts' own errors print as they are; the standard errors a command may meet on bad
+    input (a missing or unreadable file, text that is not UTF-8, input nested too
+    deeply, a full device) get a message naming what they name; anything else is
+    printed with its type, as an unexpected error.
+    """
+    if isinstance(err, LgtsError):
+        return str(err)
+    if isinstance(err, OSError):
+        if isinstance(err, BrokenPipeError) and err.filename is None:
+            return "standard output: the reader closed the pipe"
+        if err.filename is None:
+            return f"{type(err).__name__}: {err.strerror or err}"
+        where = err.filename
+        if isinstance(err, FileNotFoundError):
+            return f"{where}: no such file"
+        if isinstance(err, IsADirectoryError):
+            return f"{where}: is a directory"
+        return f"{where}: {err.strerror or type(err).__name__}"
+    if isinstance(err, UnicodeDecodeError):
+        return f"the input is not UTF-8 text ({err.reason} at byte {err.start})"
+    if isinstance(err, RecursionError):
+        return "the input is nested too deeply (Python's recursion limit ran out)"
+    if isinstance(err, MemoryError):
+        return "out of memory"
+    text = " ".join(str(err).split())
+    if len(text) > 300:
+        text = text[:297] + "..."
+    return (f"unexpected {type(err).__name__}: {text or '(no message)'} "
+            "(run with --debug for the traceback)")
+
+
+def _flush_stdout() -> None:
+    """Flush standard output.
+
+    Raises:
+        OutputError: it cannot take what was written (a full device, a closed pipe).
+    """
+    try:
+        sys.stdout.flush()
+    except OSError as err:
+        from lgts.errors import OutputError
+
+        raise OutputError(f"standard output: cannot write: {err.strerror or err}") from None
+
+
+def _quiet_stdout() -> None:
+    """Drop what standard output cannot take, so that the exit adds no second error."""
+    try:
+        sys.stdout.flush()
+    except OSError:
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):  # not a real file (a test's capture)
+            pass
 
 
 def run() -> None:

@@ -2,26 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
-from lgts.io import atomic_write
+from lgts.io import write_output
 
 if TYPE_CHECKING:
     from lgts.logic import Formula
 
-
-def write_output(text: str | bytes, path: str | None) -> None:
-    """Write ``text`` atomically to ``path``, or to standard output when path is None or '-'."""
-    if path in (None, "-"):
-        if isinstance(text, bytes):
-            sys.stdout.buffer.write(text)
-        else:
-            sys.stdout.write(text if text.endswith("\n") else text + "\n")
-        return
-    atomic_write(path, text)
+__all__ = ["DEEP", "float_option", "int_option", "nesting_guard", "seed_option",
+           "timeout_option", "write_output"]
 
 
 #: A formula at least this deep, or with at least this many atoms, may exhaust Python's
@@ -71,3 +64,56 @@ def nesting_guard(
             raise
         raise InputError(f"{source}: the formula {' and '.join(sizes)}, too large to {step} "
                          f"({limit}){tail}") from None
+
+
+def int_option(low: int | None = None, high: int | None = None) -> Callable[[str], int]:
+    """An argparse ``type``: an integer in ``[low, high]`` (argparse exits 2 otherwise)."""
+    from lgts.errors import InputError
+    from lgts.validate import check_int
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text.strip())
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        try:
+            return check_int("", value, low=low, high=high)
+        except InputError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+
+    parse.__name__ = "integer"
+    return parse
+
+
+def float_option(low: float | None = None, high: float | None = None, *,
+                 low_open: bool = False) -> Callable[[str], float]:
+    """An argparse ``type``: a finite number in the range (argparse exits 2 otherwise)."""
+    from lgts.errors import InputError
+    from lgts.validate import check_float
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        try:
+            return check_float("", value, low=low, high=high, low_open=low_open)
+        except InputError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+
+    parse.__name__ = "number"
+    return parse
+
+
+def seed_option() -> Callable[[str], int]:
+    """An argparse ``type`` for seeds: an integer in ``[0, MAX_SEED]``."""
+    from lgts.validate import MAX_SEED
+
+    return int_option(0, MAX_SEED)
+
+
+def timeout_option() -> Callable[[str], float]:
+    """An argparse ``type`` for time limits: seconds in ``(0, MAX_TIMEOUT]``."""
+    from lgts.validate import MAX_TIMEOUT
+
+    return float_option(0, MAX_TIMEOUT, low_open=True)

@@ -16,10 +16,18 @@ import sys
 #: lgts.llm.openai_compat.DEFAULT_BASE_URL, repeated here so that registering the
 #: sub-command imports nothing.
 DEFAULT_BASE_URL = "http://127.0.0.1:11434/v1"
+#: Bounds of the numeric options (the library checks the same ones).
+MAX_PATHS = 1000  # lgts.domain.MAX_PATHS
+MAX_ATTEMPTS = 100  # lgts.llm.propose.MAX_ATTEMPTS
+MAX_TEMPERATURE = 2.0  # lgts.llm.propose.MAX_TEMPERATURE
+MAX_RETRIES = 100  # lgts.llm.openai_compat.MAX_RETRIES
+MAX_TOKENS = 10_000_000  # lgts.llm.openai_compat.MAX_TOKENS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``propose`` sub-command."""
+    from lgts.cli._common import float_option, int_option, seed_option, timeout_option
+
     p = sub.add_parser(
         "propose",
         help="ask an LLM for n sub-goal paths and record them in llm.json",
@@ -38,21 +46,25 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "OPENAI_API_KEY, else none); the key is never printed or saved")
     p.add_argument("--replay", default=None, metavar="FILE",
                    help="llm.json whose recorded answers the replay backend returns")
-    p.add_argument("-n", type=int, default=None, metavar="N",
-                   help="number of paths (default: the domain's n)")
-    p.add_argument("--max-attempts", type=int, default=5, metavar="K",
-                   help="most answers to ask for, reprompts included (default: 5)")
-    p.add_argument("--temperature", type=float, default=0.7,
-                   help="first attempt's temperature (default: 0.7)")
-    p.add_argument("--temperature-step", type=float, default=0.1,
+    p.add_argument("-n", type=int_option(1, MAX_PATHS), default=None, metavar="N",
+                   help=f"number of paths, 1 to {MAX_PATHS} (default: the domain's n)")
+    p.add_argument("--max-attempts", type=int_option(1, MAX_ATTEMPTS), default=5, metavar="K",
+                   help=f"most answers to ask for, reprompts included, 1 to {MAX_ATTEMPTS} "
+                        "(default: 5)")
+    p.add_argument("--temperature", type=float_option(0, MAX_TEMPERATURE), default=0.7,
+                   help=f"first attempt's temperature, 0 to {MAX_TEMPERATURE:g} (default: 0.7)")
+    p.add_argument("--temperature-step", type=float_option(0, MAX_TEMPERATURE), default=0.1,
                    help="added to the temperature for each further attempt (default: 0.1)")
-    p.add_argument("--seed", type=int, default=0,
+    p.add_argument("--seed", type=seed_option(), default=0,
                    help="first attempt's seed; attempt k sends seed + k (default: 0)")
-    p.add_argument("--timeout", type=float, default=120.0, metavar="SECONDS",
-                   help="timeout of one request (default: 120)")
-    p.add_argument("--retries", type=int, default=3,
-                   help="retries of a request on connection errors, 429 and 5xx (default: 3)")
-    p.add_argument("--max-tokens", type=int, default=None, help="answer token limit")
+    p.add_argument("--timeout", type=timeout_option(), default=120.0, metavar="SECONDS",
+                   help="deadline of one request, connecting and the whole answer included "
+                        "(default: 120)")
+    p.add_argument("--retries", type=int_option(0, MAX_RETRIES), default=3,
+                   help="retries of a request on connection errors, 429 and 5xx, 0 to "
+                        f"{MAX_RETRIES} (default: 3)")
+    p.add_argument("--max-tokens", type=int_option(1, MAX_TOKENS), default=None,
+                   help=f"answer token limit, 1 to {MAX_TOKENS:,}")
     p.add_argument("-o", "--output", default="-", metavar="FILE",
                    help="llm.json to write (default: standard output)")
     p.add_argument("-q", "--quiet", action="store_true", help="print no progress")
@@ -66,6 +78,7 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.domain import load_domain
     from lgts.errors import InputError
     from lgts.llm.backends import make_backend
+    from lgts.llm.prompt import list_problems
     from lgts.llm.propose import propose
 
     domain = load_domain(args.domain)
@@ -91,7 +104,7 @@ def _run(args: argparse.Namespace) -> int:
         print(f"attempt {k}: {found} new valid path{'s' if found != 1 else ''}, "
               f"{len(attempt['errors'])} problem{'s' if len(attempt['errors']) != 1 else ''}",
               file=sys.stderr)
-        for problem in attempt["errors"]:
+        for problem in list_problems(attempt["errors"]):
             print(f"  - {problem}", file=sys.stderr)
 
     record = propose(

@@ -20,7 +20,9 @@ Examples:
 
 from __future__ import annotations
 
+import itertools
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cache
 
@@ -28,7 +30,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 from lark.visitors import Transformer_NonRecursive, merge_transformers
 
-from lgts.errors import SpecSyntaxError
+from lgts.errors import InputError, SpecSyntaxError
 from lgts.logic import formula as F
 from lgts.logic.parser import FormulaBuilder, _EmptyAtom, syntax_error
 from lgts.resources import grammar_dir
@@ -46,6 +48,16 @@ _ITEM_MARKER = re.compile(
 #: What precedes a path the LLM labelled as one (``Sequence 3:``), even if it is short.
 _PATH_LABEL = re.compile(r"(?:sequence|path|option|route|plan|solution)\s*#?\s*\d+", re.I)
 _ARROW_TEXT = re.compile(r"->|=>|→|-->|⟶|⇒|⟹|➔|➜|⇨")
+#: The longest answer read, in characters (about 50,000 tokens, far more than n paths
+#: take); a longer one is an error, not seconds of parsing per path.
+MAX_ANSWER_CHARS = 200_000
+#: How many later starts of a line that does not parse are tried (chatter before the
+#: path), and how many characters those tries may parse in all beyond the line itself
+#: (at least :data:`_RESCUE_CHARS`), so that reading a line stays linear in its length.
+MAX_RESCUES = 8
+_RESCUE_CHARS = 4096
+#: The most characters of an unreadable segment quoted in a problem.
+_QUOTE_LIMIT = 120
 
 
 @dataclass(frozen=True)
@@ -192,7 +204,7 @@ def _bare_commas(text: str) -> bool:
     return False
 
 
-def _segments(line: str) -> list[tuple[str, str]]:
+def _segments(line: str) -> Iterator[tuple[str, str]]:
     """Cut (prefix, path segment) pairs out of a line, best guess first.
 
     The first guess starts at the outermost bracket left open before the first
@@ -201,35 +213,47 @@ def _segments(line: str) -> list[tuple[str, str]]:
     At(A) -> ..."). Each segment ends after the last atom-like token and the closing
     quotes and brackets that follow it. No atom-like token: no segment (chatter).
     """
-    matches = list(_ATOM_LIKE.finditer(line))
-    if not matches:
-        return []
+    matches = _ATOM_LIKE.finditer(line)
+    first = next(matches, None)
+    if first is None:
+        return
+    last = first
+    later: list[int] = []
+    for match in matches:
+        later.append(match.start())
+        last = match
     keep = _QUOTES + ")]},"
-    end = matches[-1].end()
+    end = last.end()
     while end < len(line) and (line[end] in keep or line[end].isspace()):
         end += 1
     while end > 0 and (line[end - 1] == "," or line[end - 1].isspace()):
         end -= 1
     starts = []
     opened: list[int] = []
-    for index, char in enumerate(line[: matches[0].start()]):
+    for index, char in enumerate(line[: first.start()]):
         if char in "[({":
             opened.append(index)
         elif char in "])}" and opened:
             opened.pop()
-    starts.append(opened[0] if opened else matches[0].start())
-    starts += [m.start() for m in matches[1:]]
-    found = []
+    starts.append(opened[0] if opened else first.start())
+    starts += later
     for start in starts:
         while start > 0 and (line[start - 1] in _QUOTES + "!~¬" or line[start - 1].isspace()):
             start -= 1
-        found.append((line[:start].strip(), line[start:end].strip()))
-    return found
+        yield line[:start].strip(), line[start:end].strip()
 
 
-def _rescue(cuts: list[tuple[str, str]]) -> tuple[str, list[State]] | None:
-    """The first later cut of a line that parses as a path of two or more states."""
-    for prefix, segment in cuts:
+def _rescue(cuts: Iterator[tuple[str, str]], size: int) -> tuple[str, list[State]] | None:
+    """The first later cut of a line that parses as a path of two or more states.
+
+    At most :data:`MAX_RESCUES` cuts are tried, of at most ``max(size, _RESCUE_CHARS)``
+    characters in all (``size``: the line's length).
+    """
+    budget = max(size, _RESCUE_CHARS)
+    for prefix, segment in itertools.islice(cuts, MAX_RESCUES):
+        budget -= len(segment)
+        if budget < 0:
+            return None
         try:
             states = read_path_text(segment)
         except SpecSyntaxError:
@@ -249,6 +273,9 @@ def read_answer(text: str) -> ReadAnswer:
         The paths in answer order, and the lines that looked like paths but did not
         parse (a line with an atom-like token that the grammar cannot read).
 
+    Raises:
+        InputError: the answer is longer than :data:`MAX_ANSWER_CHARS` characters.
+
     Examples:
         >>> text = '''Here you go:
         ... 1. At(A) -> Holding(K) -> At(Goal)
@@ -256,6 +283,9 @@ def read_answer(text: str) -> ReadAnswer:
         >>> [len(p.states) for p in read_answer(text).paths]
         [3, 3]
     """
+    if len(text) > MAX_ANSWER_CHARS:
+        raise InputError(f"the answer has {len(text):,} characters, more than the limit of "
+                         f"{MAX_ANSWER_CHARS:,}")
     result = ReadAnswer()
     pending: list[tuple[int, State, str]] = []
     counter = [0]
@@ -277,20 +307,23 @@ def read_answer(text: str) -> ReadAnswer:
             flush()
             continue
         cuts = _segments(line)
-        if not cuts:
+        head = next(cuts, None)
+        if head is None:
             flush()
             continue
-        prefix, segment = cuts[0]
+        prefix, segment = head
         try:
             states = read_path_text(segment, file=f"line {number}")
         except SpecSyntaxError as err:
-            rescued = _rescue(cuts[1:])
+            rescued = _rescue(cuts, len(line))
             if rescued is None:
                 flush()
                 offset = raw.find(segment)
                 column = err.column + (offset if offset >= 0 else 0)
+                shown = segment if len(segment) <= _QUOTE_LIMIT else \
+                    segment[: _QUOTE_LIMIT - 3] + "..."
                 result.problems.append(
-                    f"path {next_index()}: cannot read {segment!r} (line {number}): "
+                    f"path {next_index()}: cannot read {shown!r} (line {number}): "
                     f"{err.reason} at column {column}"
                 )
                 continue
@@ -309,4 +342,5 @@ def read_answer(text: str) -> ReadAnswer:
     return result
 
 
-__all__ = ["RawPath", "ReadAnswer", "parser", "read_answer", "read_path_text", "read_state"]
+__all__ = ["MAX_ANSWER_CHARS", "RawPath", "ReadAnswer", "parser", "read_answer",
+           "read_path_text", "read_state"]

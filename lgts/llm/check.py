@@ -51,7 +51,8 @@ class CheckResult:
     @property
     def errors(self) -> list[str]:
         """The problems other than repeated paths."""
-        return [p for p in self.problems if p not in self.repeats]
+        repeats = set(self.repeats)
+        return [p for p in self.problems if p not in repeats]
 
 
 def path_key(path: Sequence[F.Formula]) -> tuple[str, ...]:
@@ -194,7 +195,7 @@ def _canonical_atom(atom: F.Atom, domain: Domain, messages: list[str]) -> F.Atom
     ok = True
     canonical_predicate = domain.canonical(predicate)
     if canonical_predicate not in domain.predicates:
-        messages.append(_unknown("predicate", predicate, shown_predicates))
+        messages.append(_unknown("predicate", predicate, shown_predicates, "predicates"))
         ok = False
     arguments = atom.arguments
     if len(arguments) != 1:
@@ -205,7 +206,7 @@ def _canonical_atom(atom: F.Atom, domain: Domain, messages: list[str]) -> F.Atom
     entity = domain.canonical(arguments[0])
     if entity not in domain.entities:
         shown_entities = [domain.shown(e) for e in domain.entities]
-        messages.append(_unknown("entity", arguments[0], shown_entities))
+        messages.append(_unknown("entity", arguments[0], shown_entities, "entities"))
         ok = False
     if not ok:
         return None
@@ -219,11 +220,11 @@ def _canonical_atom(atom: F.Atom, domain: Domain, messages: list[str]) -> F.Atom
     return F.Atom(F.ground_name(canonical_predicate, [entity]))
 
 
-def _unknown(kind: str, name: str, valid: Sequence[str]) -> str:
+def _unknown(kind: str, name: str, valid: Sequence[str], plural: str) -> str:
     close = suggest(name, valid)
     if close:
         return f"unknown {kind} {name!r}; did you mean {close!r}?"
-    return f"unknown {kind} {name!r}; the {kind}s are {', '.join(valid)}"
+    return f"unknown {kind} {name!r}; the {plural} are {', '.join(valid)}"
 
 
 def _literal_sets(formula: F.Formula) -> tuple[frozenset[str], frozenset[str]]:

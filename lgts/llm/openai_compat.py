@@ -9,10 +9,18 @@ The API key is read from an environment variable (``LGTS_API_KEY``, else
 ``OPENAI_API_KEY``, or the one named by ``api_key_env``) and sent as a bearer token;
 it is never logged, printed, or recorded. Local servers need none.
 
-Each request has a timeout; connection errors, timeouts, HTTP 429 and 5xx are retried
-with exponential backoff (honouring ``Retry-After``). Any other HTTP error, or an
-answer that is not the expected JSON, raises :class:`~lgts.errors.LLMError` at once,
-naming the URL.
+Each request has a deadline (``timeout``): connecting, sending and reading the whole
+answer must be done within it, however slowly the server trickles bytes. An answer
+body larger than :data:`MAX_RESPONSE_BYTES` is refused. Connection errors, timeouts,
+HTTP 429 and 5xx are retried with exponential backoff (honouring ``Retry-After``). Any
+other HTTP error, or an answer that is not the expected JSON, raises
+:class:`~lgts.errors.LLMError` at once, naming the URL.
+
+Redirects are not followed: urllib would send the ``Authorization`` header on to
+whatever host the server names (and turn the POST into a GET); a redirect is an error
+that names where it points, so the right ``--base-url`` can be given. The key is
+replaced by ``***`` in every error message and in every answer returned, so a server
+that echoes it cannot get it printed or recorded in ``llm.json``.
 """
 
 from __future__ import annotations
@@ -20,7 +28,9 @@ from __future__ import annotations
 import http.client
 import ipaddress
 import json
+import math
 import os
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -37,6 +47,26 @@ API_KEY_ENVS = ("LGTS_API_KEY", "OPENAI_API_KEY")
 DEFAULT_BASE_URL = "http://127.0.0.1:11434/v1"
 
 _RETRY_STATUS = frozenset({429, 500, 502, 503, 504}) | frozenset(range(505, 600))
+#: The largest answer body read, in bytes; a larger one is an error.
+MAX_RESPONSE_BYTES = 8 * 2**20
+#: The most retries of one request.
+MAX_RETRIES = 100
+#: The largest ``max_tokens`` sent.
+MAX_TOKENS = 10_000_000
+#: The longest ``timeout``, in seconds (one day).
+MAX_TIMEOUT = 86_400.0
+_REDIRECT_STATUS = frozenset({301, 302, 303, 307, 308})
+
+
+class _NoRedirect(urllib.request.HTTPRedirectHandler):
+    """Follow no redirect: urllib raises the 3xx as an HTTPError instead."""
+
+    def redirect_request(self, req, fp, code, msg, headers, newurl):  # noqa: D102, ANN001
+        return None
+
+
+class _Deadline(Exception):
+    """A request ran past its deadline."""
 
 
 def _is_loopback(host: str | None) -> bool:
@@ -92,7 +122,14 @@ class OpenAIBackend:
     ) -> None:
         if not model:
             raise InputError("the openai backend needs a model name (--model)")
-        parts = urlsplit(base_url)
+        if not isinstance(base_url, str) or any(c.isspace() or ord(c) < 32 for c in base_url):
+            raise InputError(f"base URL must be a URL without spaces or control characters, "
+                             f"got {base_url!r}")
+        try:
+            parts = urlsplit(base_url)
+            parts.port  # noqa: B018 - a port out of range or not a number raises here
+        except ValueError as err:
+            raise InputError(f"base URL {base_url!r} is malformed: {err}") from None
         if parts.username is not None or parts.password is not None:
             raise InputError(
                 "the base URL must not hold a user or password; put the API key in an "
@@ -100,10 +137,18 @@ class OpenAIBackend:
             )
         if parts.scheme not in ("http", "https") or not parts.netloc:
             raise InputError(f"base URL must be http:// or https://, got {base_url!r}")
-        if timeout <= 0:
-            raise InputError(f"timeout must be positive, got {timeout}")
-        if retries < 0:
-            raise InputError(f"retries must be 0 or more, got {retries}")
+        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or \
+                not math.isfinite(timeout) or not 0 < timeout <= MAX_TIMEOUT:
+            raise InputError(f"timeout must be a number of seconds in (0, {MAX_TIMEOUT:g}], "
+                             f"got {timeout!r}")
+        if isinstance(retries, bool) or not isinstance(retries, int) or \
+                not 0 <= retries <= MAX_RETRIES:
+            raise InputError(f"retries must be an integer from 0 to {MAX_RETRIES}, got {retries!r}")
+        if max_tokens is not None and (isinstance(max_tokens, bool) or
+                                       not isinstance(max_tokens, int) or
+                                       not 1 <= max_tokens <= MAX_TOKENS):
+            raise InputError(f"max_tokens must be an integer from 1 to {MAX_TOKENS:,}, "
+                             f"got {max_tokens!r}")
         self.model = model
         self.base_url = base_url.rstrip("/")
         if self.base_url.endswith("/chat/completions"):
@@ -119,8 +164,25 @@ class OpenAIBackend:
         self._sleep = sleep
         self._api_key_env = api_key_env
         self._api_key = self._read_key(api_key_env)
-        handlers = [urllib.request.ProxyHandler({})] if _is_loopback(parts.hostname) else []
+        handlers: list[urllib.request.BaseHandler] = [_NoRedirect()]
+        if _is_loopback(parts.hostname):
+            handlers.append(urllib.request.ProxyHandler({}))
         self._opener = urllib.request.build_opener(*handlers)
+
+    def _scrub_value(self, value: Any) -> Any:
+        if isinstance(value, str):
+            return self.scrub(value)
+        if isinstance(value, dict):
+            return {self.scrub(str(k)): self._scrub_value(v) for k, v in value.items()}
+        if isinstance(value, list):
+            return [self._scrub_value(v) for v in value]
+        return value
+
+    def scrub(self, text: str) -> str:
+        """``text`` with the API key (if any) replaced by ``***``."""
+        if self._api_key and self._api_key in text:
+            return text.replace(self._api_key, "***")
+        return text
 
     @staticmethod
     def _read_key(name: str | None) -> str | None:
@@ -177,23 +239,91 @@ class OpenAIBackend:
         if self.max_tokens is not None:
             body["max_tokens"] = self.max_tokens
         body.update(self.extra)
-        raw = self._post(body)
-        return self._completion(raw)
+        try:
+            raw = self._post(body)
+            completion = self._completion(raw)
+        except LLMError as err:
+            raise LLMError(self.scrub(str(err))) from None
+        return Completion(
+            text=self.scrub(completion.text),
+            model=None if completion.model is None else self.scrub(completion.model),
+            finish_reason=None if completion.finish_reason is None
+            else self.scrub(completion.finish_reason),
+            usage=self._scrub_value(completion.usage),
+        )
+
+    def _fetch(self, body: dict[str, Any]) -> bytes:
+        """One request, answered in full within ``timeout`` seconds.
+
+        The request runs in a helper thread, so that no server, however slowly it
+        answers (a byte every few seconds keeps every socket read within its own
+        timeout), holds the caller past the deadline; past it, the connection is
+        closed and the helper ends with it.
+
+        Raises:
+            _Deadline: no complete answer within the deadline.
+            LLMError: the answer is larger than :data:`MAX_RESPONSE_BYTES`.
+            urllib.error.URLError, OSError, http.client.HTTPException: as urllib raises.
+        """
+        box: dict[str, Any] = {}
+
+        def work() -> None:
+            try:
+                response = self._opener.open(self._request(body), timeout=self.timeout)
+                box["response"] = response
+                with response:
+                    chunks, size = [], 0
+                    while True:
+                        chunk = response.read1(65536)
+                        if not chunk:
+                            break
+                        size += len(chunk)
+                        if size > MAX_RESPONSE_BYTES:
+                            raise LLMError(f"{self.url}: the answer is larger than "
+                                           f"{MAX_RESPONSE_BYTES:,} bytes")
+                        chunks.append(chunk)
+                box["data"] = b"".join(chunks)
+            except urllib.error.HTTPError as err:
+                try:  # the start of the error body, read here within the deadline
+                    err.lgts_detail = err.read(4096) or b""  # type: ignore[attr-defined]
+                except OSError:  # the body broke off
+                    err.lgts_detail = b""  # type: ignore[attr-defined]
+                box["error"] = err
+            except BaseException as err:  # noqa: BLE001 - handed to the caller
+                box["error"] = err
+
+        worker = threading.Thread(target=work, name="lgts-openai-request", daemon=True)
+        worker.start()
+        worker.join(self.timeout)
+        if worker.is_alive():
+            response = box.get("response")
+            if response is not None:
+                try:
+                    response.close()
+                except Exception:  # noqa: BLE001 - closing is a courtesy here
+                    pass
+            raise _Deadline
+        if "error" in box:
+            raise box["error"]
+        return box["data"]
 
     def _post(self, body: dict[str, Any]) -> bytes:
         last = ""
         for attempt in range(self.retries + 1):
             wait = min(self.backoff * 2**attempt, self.max_backoff)
             try:
-                with self._opener.open(self._request(body), timeout=self.timeout) as response:
-                    return response.read()
+                return self._fetch(body)
             except urllib.error.HTTPError as err:
-                try:
-                    detail = _excerpt(err.read() or b"")
-                except OSError:  # the body broke off
-                    detail = ""
-                finally:
+                if err.code in _REDIRECT_STATUS:
+                    where = err.headers.get("Location") if err.headers else None
                     err.close()
+                    raise LLMError(
+                        f"{self.url}: HTTP {err.code} redirects to {where or 'another URL'}; "
+                        "lgts follows no redirect (the API key would go with it): give the "
+                        "URL it points to as --base-url"
+                    ) from None
+                detail = _excerpt(getattr(err, "lgts_detail", b""))
+                err.close()
                 if err.code not in _RETRY_STATUS:
                     raise LLMError(
                         f"{self.url}: HTTP {err.code} {err.reason}"
@@ -206,7 +336,7 @@ class OpenAIBackend:
                         wait = min(max(float(after), wait), self.max_backoff)
                     except ValueError:
                         pass
-            except TimeoutError:
+            except (TimeoutError, _Deadline):
                 last = f"no answer within {self.timeout:g} s"
             except urllib.error.URLError as err:
                 reason = err.reason
@@ -227,7 +357,7 @@ class OpenAIBackend:
     def _completion(self, raw: bytes) -> Completion:
         try:
             data = json.loads(raw)
-        except (json.JSONDecodeError, UnicodeDecodeError):
+        except (ValueError, RecursionError):  # not JSON, not UTF-8, too deep, huge integers
             raise LLMError(f"{self.url}: the answer is not JSON: {_excerpt(raw)!r}") from None
         try:
             choice = data["choices"][0]
@@ -252,4 +382,5 @@ class OpenAIBackend:
         )
 
 
-__all__ = ["API_KEY_ENVS", "DEFAULT_BASE_URL", "OpenAIBackend"]
+__all__ = ["API_KEY_ENVS", "DEFAULT_BASE_URL", "MAX_RESPONSE_BYTES", "MAX_RETRIES",
+           "MAX_TIMEOUT", "MAX_TOKENS", "OpenAIBackend"]

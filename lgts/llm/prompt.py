@@ -11,8 +11,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from lgts.domain import Domain
+from lgts.domain import MAX_PATHS, Domain
 from lgts.logic import formula as F
+from lgts.validate import check_int
+
+#: The most problems a reprompt lists; the rest are counted ("... and 9 more").
+MAX_LISTED_PROBLEMS = 20
 
 
 def _example_atoms(domain: Domain) -> list[str]:
@@ -51,10 +55,12 @@ def _predicate_lines(domain: Domain) -> list[str]:
 def format_lines(domain: Domain, n: int) -> str:
     """The strict output format the prompt and every reprompt ask for."""
     start, goal = domain.show(domain.start), domain.show(domain.goal)
-    rows = [f"Sequence {i}: ['{start}', 'STATE', ..., '{goal}']" for i in range(1, n + 1)]
+    def row(i: int) -> str:
+        return f"Sequence {i}: ['{start}', 'STATE', ..., '{goal}']"
+
     if n > 3:
-        rows = rows[:2] + ["..."] + rows[-1:]
-    return "\n".join(rows)
+        return "\n".join([row(1), row(2), "...", row(n)])
+    return "\n".join(row(i) for i in range(1, n + 1))
 
 
 def build_prompt(domain: Domain, n: int | None = None) -> str:
@@ -71,8 +77,7 @@ def build_prompt(domain: Domain, n: int | None = None) -> str:
         (True, False)
     """
     n = domain.n if n is None else n
-    if n < 1:
-        raise ValueError(f"n must be at least 1, got {n}")
+    check_int("n", n, low=1, high=MAX_PATHS)
     entities = ", ".join(domain.shown(e) for e in domain.entities)
     examples = _example_atoms(domain)
     sequences = "sequence" if n == 1 else f"{n} distinct sequences"
@@ -128,7 +133,7 @@ def reprompt(domain: Domain, n: int, valid: int, problems: Sequence[str]) -> str
     lines = []
     if problems:
         lines.append("Your answer had these problems:")
-        lines += [f"- {problem}" for problem in problems]
+        lines += [f"- {problem}" for problem in list_problems(problems)]
     else:
         lines.append("Your answer had no problem I could name, but too few sequences.")
     have = "none" if valid == 0 else str(valid)
@@ -143,4 +148,18 @@ def reprompt(domain: Domain, n: int, valid: int, problems: Sequence[str]) -> str
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["build_prompt", "format_lines", "reprompt"]
+def list_problems(problems: Sequence[str], limit: int = MAX_LISTED_PROBLEMS) -> list[str]:
+    """The first ``limit`` problems, then one line counting the others.
+
+    Examples:
+        >>> list_problems(["a", "b", "c"], limit=2)
+        ['a', 'b', '... and 1 more problem']
+    """
+    shown = list(problems[:limit])
+    rest = len(problems) - len(shown)
+    if rest > 0:
+        shown.append(f"... and {rest} more problem{'s' if rest != 1 else ''}")
+    return shown
+
+
+__all__ = ["MAX_LISTED_PROBLEMS", "build_prompt", "format_lines", "list_problems", "reprompt"]

@@ -15,13 +15,17 @@ from collections.abc import Callable
 from datetime import datetime, timezone
 from typing import Any
 
-from lgts.domain import Domain
-from lgts.errors import InputError, LLMError
+from lgts.domain import MAX_PATHS, Domain
+from lgts.errors import LLMError
 from lgts.llm.backends import ChatBackend, Message
 from lgts.llm.check import judge_answer
-from lgts.llm.prompt import build_prompt, reprompt
+from lgts.llm.prompt import build_prompt, list_problems, reprompt
 from lgts.llm.record import LLMRecord
 from lgts.logic.printer import to_string
+from lgts.validate import MAX_SEED, check_float, check_int
+
+#: The most answers one proposal may ask for.
+MAX_ATTEMPTS = 100
 
 #: The highest temperature an attempt is sent with.
 MAX_TEMPERATURE = 2.0
@@ -72,14 +76,12 @@ def propose(
             lists every problem), or the backend failed.
     """
     n = domain.n if n is None else n
-    if n < 1:
-        raise InputError(f"n must be at least 1, got {n}")
-    if max_attempts < 1:
-        raise InputError(f"max attempts must be at least 1, got {max_attempts}")
-    if temperature < 0 or temperature_step < 0:
-        raise InputError(
-            f"temperature and its step must be 0 or more, got {temperature} and {temperature_step}"
-        )
+    check_int("n", n, low=1, high=MAX_PATHS)
+    check_int("max attempts", max_attempts, low=1, high=MAX_ATTEMPTS)
+    check_float("temperature", temperature, low=0, high=MAX_TEMPERATURE)
+    check_float("temperature step", temperature_step, low=0, high=MAX_TEMPERATURE)
+    if seed is not None:
+        check_int("seed", seed, low=0, high=MAX_SEED)
     prompt = build_prompt(domain, n)
     messages: list[Message] = [{"role": "user", "content": prompt}]
     collected: list = []
@@ -122,7 +124,8 @@ def propose(
         ]
         for k, attempt in enumerate(attempts, 1):
             lines.append(f"attempt {k}:")
-            lines += [f"  - {p}" for p in attempt["errors"]] or ["  - (too few sequences)"]
+            problems = list_problems(attempt["errors"])
+            lines += [f"  - {p}" for p in problems] or ["  - (too few sequences)"]
         raise LLMError("\n".join(lines))
     return LLMRecord(
         paths=collected[:n],
@@ -143,4 +146,4 @@ def propose(
     )
 
 
-__all__ = ["MAX_TEMPERATURE", "attempt_sampling", "propose"]
+__all__ = ["MAX_ATTEMPTS", "MAX_TEMPERATURE", "attempt_sampling", "propose"]

@@ -51,8 +51,10 @@ def test_n_override_and_long_format():
     text = build_prompt(load_domain("doorkey"), 6)
     assert "Give 6 distinct sequences" in text and "Sequence 6:" in text
     assert "Sequence 3:" not in text  # the middle rows are elided
-    with pytest.raises(ValueError, match="n must be at least 1"):
+    with pytest.raises(ValueError, match=r"n must be an integer in \[1, 1000\], got 0"):
         build_prompt(load_domain("doorkey"), 0)
+    with pytest.raises(ValueError, match="got an integer of 23 digits"):
+        build_prompt(load_domain("doorkey"), 99999999999999999999999)
 
 
 def test_format_example_rows_are_readable_by_the_grammar():

@@ -85,10 +85,14 @@ def test_attempt_sampling():
 
 
 @pytest.mark.parametrize("options,message", [
-    ({"n": 0}, "n must be at least 1"),
-    ({"max_attempts": 0}, "max attempts must be at least 1"),
-    ({"temperature": -1}, "must be 0 or more"),
-], ids=["n", "attempts", "temperature"])
+    ({"n": 0}, r"n must be an integer in \[1, 1000\], got 0"),
+    ({"n": 10**23}, "n must be an integer in .*, got an integer of 24 digits"),
+    ({"max_attempts": 0}, r"max attempts must be an integer in \[1, 100\]"),
+    ({"temperature": -1}, r"temperature must be a finite number in \[0, 2\], got -1"),
+    ({"temperature": float("nan")}, "temperature must be a finite number .*, got nan"),
+    ({"temperature_step": float("inf")}, "temperature step must be a finite number"),
+    ({"seed": -1}, "seed must be an integer in"),
+], ids=["n", "huge-n", "attempts", "temperature", "nan-temperature", "inf-step", "seed"])
 def test_bad_options(options, message):
     with pytest.raises(InputError, match=message):
         propose(load_domain("doorkey"), Scripted(), **options)
