@@ -11,6 +11,8 @@ from typing import Any
 
 def register(sub: Any) -> None:
     """Add the ``compare`` sub-command to the ``lgts`` parser."""
+    from lgts.cli._common import timeout_option
+
     p = sub.add_parser(
         "compare",
         help="compare an LLM's sub-goal graph with an oracle spec",
@@ -29,7 +31,7 @@ def register(sub: Any) -> None:
                    help="a domain.toml, its folder or a shipped domain name (default: the "
                         "llm.json's 'domain' key)")
     p.add_argument("--json", action="store_true", help="print the comparison as JSON")
-    p.add_argument("--ged-timeout", type=float, default=None, metavar="S",
+    p.add_argument("--ged-timeout", type=timeout_option(), default=None, metavar="S",
                    help="time limit of the edit distance in seconds (default: none)")
     p.set_defaults(func=_run)
 
@@ -40,9 +42,9 @@ def _run(args: argparse.Namespace) -> int:
 
     from lgts.analysis.compare import compare
     from lgts.cli._common import nesting_guard, write_output
+    from lgts.cli.dfa import load_spec
     from lgts.cli.graph import load_llm_graph
     from lgts.errors import InputError
-    from lgts.logic import parse_file
 
     if args.ged_timeout is not None and not args.ged_timeout > 0:
         raise InputError(f"--ged-timeout must be positive, got {args.ged_timeout!r}")
@@ -50,7 +52,7 @@ def _run(args: argparse.Namespace) -> int:
     if not oracle_path.is_file():
         raise FileNotFoundError(2, "no such file", str(oracle_path))
     llm_graph, record, domain = load_llm_graph(Path(args.llm), args.domain)
-    spec = parse_file(oracle_path)
+    spec = load_spec(str(oracle_path))
     start = domain.start if domain is not None else None
     with nesting_guard(str(oracle_path), spec, step="compare"):
         result = compare(llm_graph, spec, paths=record.paths, start_label=start,

@@ -22,7 +22,9 @@ def add_backend_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--backend", default="native", metavar="{" + ",".join(BACKEND_NAMES) + "}",
                    help="LTLf-to-DFA translation: native (default, no external binary), "
                         "mona (needs the mona binary) or spot (needs Spot's Python bindings)")
-    p.add_argument("--timeout", type=float, default=None, metavar="S",
+    from lgts.cli._common import timeout_option
+
+    p.add_argument("--timeout", type=timeout_option(), default=None, metavar="S",
                    help="time limit of each translation in seconds (default: none)")
 
 

@@ -11,6 +11,9 @@ import argparse
 import json
 from typing import Any
 
+#: The most evaluation episodes (``--episodes``).
+MAX_EPISODES = 1_000_000
+
 
 def register(sub: Any) -> None:
     """Add the ``evaluate`` sub-command."""
@@ -25,9 +28,11 @@ def register(sub: Any) -> None:
         epilog="Exit status: 0 evaluated, 2 bad input (not a finished run, no chain).",
     )
     p.add_argument("directory", metavar="DIR", help="a run directory of lgts train")
-    p.add_argument("--episodes", type=int, default=None, metavar="K",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--episodes", type=int_option(1, MAX_EPISODES), default=None, metavar="K",
                    help="episodes to run (default: the run's --eval-episodes, else 100)")
-    p.add_argument("--seed", type=int, default=None, metavar="S",
+    p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
                    help="evaluation seed (default: the run's, as lgts train used)")
     p.add_argument("--deterministic", action="store_true", default=None,
                    help="take the policies' most likely actions instead of sampling")
@@ -36,11 +41,8 @@ def register(sub: Any) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from lgts.errors import InputError
     from lgts.rl.run import evaluate_run
 
-    if args.episodes is not None and args.episodes < 1:
-        raise InputError(f"--episodes must be at least 1, got {args.episodes}")
     evaluation, result = evaluate_run(args.directory, episodes=args.episodes, seed=args.seed,
                                       deterministic=args.deterministic)
     if args.json:

@@ -110,10 +110,10 @@ def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, A
     """
     from lgts.automata import to_dfa
     from lgts.cli._common import nesting_guard
+    from lgts.cli.dfa import load_spec
     from lgts.graphs.subgoal import SubgoalGraph
-    from lgts.logic import parse_file
 
-    spec = parse_file(path)
+    spec = load_spec(str(path))
     sibling = path.parent / "domain.toml"
     domain = resolve_domain(domain_arg, sibling if sibling.is_file() else None)
     start = domain.start if domain is not None else None

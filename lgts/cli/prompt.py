@@ -15,8 +15,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "shipped domain name or a path to a domain.toml (or its folder).",
     )
     p.add_argument("domain", metavar="DOMAIN", help="shipped domain name or domain.toml path")
-    p.add_argument("-n", type=int, default=None, metavar="N",
-                   help="number of paths to ask for (default: the domain's n)")
+    from lgts.cli._common import int_option
+    from lgts.cli.propose import MAX_PATHS
+
+    p.add_argument("-n", type=int_option(1, MAX_PATHS), default=None, metavar="N",
+                   help=f"number of paths to ask for, 1 to {MAX_PATHS} (default: the "
+                        "domain's n)")
     p.add_argument("-o", "--output", default=None, metavar="FILE",
                    help="write the prompt to FILE instead of standard output")
     p.set_defaults(func=_run)
@@ -25,11 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _run(args: argparse.Namespace) -> int:
     from lgts.cli._common import write_output
     from lgts.domain import load_domain
-    from lgts.errors import InputError
     from lgts.llm.prompt import build_prompt
 
-    if args.n is not None and args.n < 1:
-        raise InputError(f"-n must be at least 1, got {args.n}")
     domain = load_domain(args.domain)
     write_output(build_prompt(domain, args.n), args.output)
     return 0

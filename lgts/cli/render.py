@@ -6,6 +6,10 @@ import argparse
 import io
 from typing import Any
 
+#: The largest grid (``--size``; lgts.rl.validate.MAX_SIZE) and tile (``--tile-size``).
+MAX_SIZE = 64
+MAX_TILE = 256
+
 
 def register(sub: Any) -> None:
     """Add the ``render`` sub-command to the ``lgts`` parser."""
@@ -19,10 +23,13 @@ def register(sub: Any) -> None:
         ),
     )
     p.add_argument("env_id", metavar="ENV_ID", help="a Gymnasium id, e.g. LgTS-DoorKey-v0")
-    p.add_argument("--size", type=int, default=None, metavar="N",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--size", type=int_option(1, MAX_SIZE), default=None, metavar="N",
                    help="grid size, walls included (the domain's default when left out)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed (default 0)")
-    p.add_argument("--tile-size", type=int, default=32, metavar="PX",
+    p.add_argument("--seed", type=seed_option(), default=0, metavar="S",
+                   help="reset seed (default 0)")
+    p.add_argument("--tile-size", type=int_option(1, MAX_TILE), default=32, metavar="PX",
                    help="pixels per cell (default 32)")
     p.add_argument("-o", "--output", required=True, metavar="FILE.png",
                    help="where to write the PNG ('-' for standard output)")

@@ -37,8 +37,11 @@ def register(sub: Any) -> None:
                    help="interactions the synthetic student needs per edge")
     p.add_argument("--teacher", default="epsilon-greedy", metavar="NAME",
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
-    p.add_argument("--seed", type=int, default=0, help="seed of teacher and student (default 0)")
-    p.add_argument("--budget", type=int, default=DEFAULT_BUDGET, metavar="N",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--seed", type=seed_option(), default=0,
+                   help="seed of teacher and student (default 0)")
+    p.add_argument("--budget", type=int_option(0), default=DEFAULT_BUDGET, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET})")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("-o", "--output", metavar="FILE", help="write the result here (default stdout)")

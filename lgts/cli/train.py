@@ -58,9 +58,12 @@ def register(sub: Any) -> None:
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
-    p.add_argument("--budget", type=int, default=None, metavar="N",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--budget", type=int_option(0), default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed (0)")
+    p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
+                   help="the run's seed (0)")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
                    help="interactions per teacher step (1000)")
     p.add_argument("--horizon", type=int, default=None, metavar="T",

@@ -216,10 +216,9 @@ def load_student(
     for key in ("horizon", "optimal_steps", "width"):
         if key in data:
             options[key] = data[key]
+    default = _check_required(f"{where}: default", data["default"])
     try:
-        return SyntheticStudent(required, default=_check_required(f"{where}: default",
-                                                                   data["default"]),
-                                seed=seed, **options)
+        return SyntheticStudent(required, default=default, seed=seed, **options)
     except InputError as err:
         raise InputError(f"{where}: {err}") from None
 

@@ -49,6 +49,7 @@ from lgts.errors import InputError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
 from lgts.rl.evaluate import DEFAULT_EPISODES, ChainEvaluation, evaluate_chain
+from lgts.rl.integrity import acquire, reading, release
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CHECKPOINT_FORMAT,
@@ -66,6 +67,7 @@ from lgts.rl.rundir import (
     read_run,
 )
 from lgts.rl.student import EdgePolicy, PPOStudent
+from lgts.rl.validate import make_checked_env
 
 __all__ = ["TrainingRun", "configure_torch", "default_threads", "evaluate_run"]
 
@@ -168,13 +170,15 @@ class TrainingRun:
         state_path = directory / CHECKPOINT_DIR / STATE_FILE
         if state_path.is_file():
             state = read_json(state_path)
-            if state.get("format") != CHECKPOINT_FORMAT:
-                raise InputError(f"{state_path}: not a checkpoint (format "
-                                 f"{state.get('format')!r})")
-            run.teacher = Teacher.from_state(graph, run.student, state["teacher"],
-                                             callbacks=[run.student.observe])
-            run.wall_s = float(state.get("wall_s", 0.0))
-            run.sessions = int(state.get("sessions", 0))
+            with reading(state_path, "checkpoint"):
+                if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+                    found = state.get("format") if isinstance(state, dict) else state
+                    raise InputError(f"not a checkpoint (format {found!r})")
+                run._check_settings(state, state_path)
+                run.teacher = Teacher.from_state(graph, run.student, state["teacher"],
+                                                 callbacks=[run.student.observe])
+                run.wall_s = float(state.get("wall_s", 0.0))
+                run.sessions = int(state.get("sessions", 0))
         else:  # killed before its first checkpoint: start over
             run.teacher = Teacher(graph, run.student, config.teacher_settings(),
                                   strategy=config.teacher, seed=run._teacher_seed,
@@ -196,6 +200,14 @@ class TrainingRun:
             The result dict once the run has finished (see :meth:`finish`), else None.
         """
         teacher = self._teacher()
+        lock = acquire(self.directory)  # one process trains a run directory at a time
+        try:
+            return self._run(teacher, progress, max_steps, callbacks)
+        finally:
+            release(lock)
+
+    def _run(self, teacher: Teacher, progress: bool, max_steps: int | None,
+             callbacks: Sequence[Callable[[Any], Any]]) -> dict[str, Any] | None:
         self._running_since = time.perf_counter()
         added: list[Callable[[Any], Any]] = list(callbacks)
         bar = None
@@ -236,6 +248,7 @@ class TrainingRun:
             "teacher": teacher_state,
             "wall_s": self.elapsed(),
             "sessions": self.sessions,
+            "run": self._settings_record(),
         })
         keep = self.student.checkpoint_files(teacher_state["student"]) | {STATE_FILE}
         for path in folder.iterdir():
@@ -314,6 +327,36 @@ class TrainingRun:
         writer.writerows(self.curve_rows())
         atomic_write(self.directory / CURVES_FILE, buffer.getvalue())
 
+    def _settings_record(self) -> dict[str, Any]:
+        """What a checkpoint records of ``run.json``: the settings and the graph's digest."""
+        import json
+
+        from lgts.rl.integrity import digest
+
+        graph = json.dumps(self.graph.to_json(), sort_keys=True).encode("utf-8")
+        config = json.loads(json.dumps(self.config.to_dict()))  # as run.json holds it
+        return {"config": config, "graph_sha256": digest(graph)}
+
+    def _check_settings(self, state: dict[str, Any], state_path: Path) -> None:
+        """Refuse a ``run.json`` changed since the checkpoint was written.
+
+        Raises:
+            InputError: a setting or the graph differs; the message names them.
+        """
+        recorded = state.get("run")
+        if recorded is None:  # a checkpoint written before settings were recorded
+            return
+        now = self._settings_record()
+        changed = sorted(key for key in set(now["config"]) | set(recorded["config"])
+                         if now["config"].get(key) != recorded["config"].get(key))
+        if recorded.get("graph_sha256") != now["graph_sha256"]:
+            changed.append("graph")
+        if changed:
+            raise InputError(
+                f"{self.directory / RUN_FILE}: differs from the run's checkpoint "
+                f"{state_path} in {', '.join(changed)}; a run continues with the settings "
+                "it started with: restore run.json, or start a new run with the new settings")
+
     def _teacher(self) -> Teacher:
         if self.teacher is None:
             raise RuntimeError("build a TrainingRun with TrainingRun.create or TrainingRun.open")
@@ -323,7 +366,7 @@ class TrainingRun:
         return list(self.graph.edges).index(edge)
 
     def _check_atoms(self) -> None:
-        env = self.make_env()
+        env = make_checked_env(self.make_env, self.config.env, self.config.env_kwargs)
         try:
             known = getattr(env, "atoms", None)
         finally:
@@ -372,7 +415,12 @@ def evaluate_run(
         raise InputError(f"{directory}: the run has not finished (no {RESULT_FILE}); "
                          "finish it with lgts train --resume")
     result = read_json(result_path)
-    chain = list(result.get("chain") or [])
+    with reading(result_path, "result file"):
+        if not isinstance(result, dict):
+            raise InputError(f"not a result (a JSON object), got {type(result).__name__}")
+        chain = list(result.get("chain") or [])
+        if not all(isinstance(node, str) for node in chain):
+            raise InputError(f"'chain' must be a list of node names, got {chain!r}")
     if not chain:
         raise InputError(f"{directory}: the run did not reach the goal; there is no chain "
                          "to evaluate")
@@ -387,20 +435,28 @@ def evaluate_run(
         path = directory / POLICIES_DIR / policy_file(index[edge], edge)
         if not path.is_file():
             raise InputError(f"{path}: missing policy of {edge_name(edge)}")
-        policies[edge] = EdgePolicy(PPO.load(path, device="cpu"), deterministic=det)
+        with reading(path, "policy"):
+            model = PPO.load(io.BytesIO(path.read_bytes()), device="cpu")
+        policies[edge] = EdgePolicy(model, deterministic=det)
     if seed is None:
         seed = int(np.random.SeedSequence(config.seed).spawn(3)[2].generate_state(1)[0] % 2**31)
     k = episodes if episodes is not None else (config.eval_episodes or DEFAULT_EPISODES)
     make_env = functools.partial(lgts.envs.make, config.env, **dict(config.env_kwargs))
-    evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
-                                horizon=config.horizon, seed=seed)
-    result["success_rate"] = evaluation.success_rate
-    if write:
-        write_json(result_path, result)
-        stats_path = directory / STATS_FILE
-        stats = read_json(stats_path) if stats_path.is_file() else {}
-        stats["evaluation"] = evaluation.to_dict()
-        write_json(stats_path, stats)
+    lock = acquire(directory) if write else None
+    try:
+        evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
+                                    horizon=config.horizon, seed=seed)
+        result["success_rate"] = evaluation.success_rate
+        if write:
+            write_json(result_path, result)
+            stats_path = directory / STATS_FILE
+            stats = read_json(stats_path) if stats_path.is_file() else {}
+            if not isinstance(stats, dict):
+                stats = {}  # a damaged stats.json is rewritten
+            stats["evaluation"] = evaluation.to_dict()
+            write_json(stats_path, stats)
+    finally:
+        release(lock)
     return evaluation, result
 
 

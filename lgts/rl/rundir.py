@@ -6,6 +6,7 @@ See :mod:`lgts.rl.run` for what each file holds.
 from __future__ import annotations
 
 import csv
+import io
 import os
 import re
 from collections.abc import Mapping
@@ -18,8 +19,10 @@ from lgts.curriculum import TeacherConfig
 from lgts.envs.edge_task import DEFAULT_HORIZON, Edge
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import SubgoalGraph
-from lgts.io import read_json
+from lgts.io import MAX_JSON_BYTES, read_json, read_text
 from lgts.rl.evaluate import DEFAULT_EPISODES
+from lgts.rl.integrity import reading
+from lgts.rl.validate import check_run_settings
 
 #: The default budget of interactions of a run: ``lgts simulate``'s.
 DEFAULT_BUDGET = _SIMULATE_BUDGET
@@ -96,6 +99,7 @@ class RunConfig:
             if key in ("budget", "interactions_per_step"):
                 raise InputError(f"teacher_config may not set {key!r}: it is a run setting")
         self.teacher_settings()  # validates the values
+        check_run_settings(self)  # names, types and bounds (lgts.rl.validate)
 
     def teacher_settings(self) -> TeacherConfig:
         """The :class:`~lgts.curriculum.TeacherConfig` of the run."""
@@ -150,10 +154,14 @@ def read_run(directory: str | os.PathLike[str]) -> tuple[RunConfig, SubgoalGraph
     if not path.is_file():
         raise InputError(f"{directory}: not a run directory (no {RUN_FILE})")
     data = read_json(path)
-    if data.get("format") != RUN_FORMAT:
-        raise InputError(f"{path}: not a run file (format {data.get('format')!r})")
-    config = RunConfig.from_dict(data["config"])
-    graph = SubgoalGraph.from_json(data["graph"], file=str(path))
+    with reading(path, "run file"):
+        if not isinstance(data, dict) or data.get("format") != RUN_FORMAT:
+            found = data.get("format") if isinstance(data, dict) else data
+            raise InputError(f"not a run file (format {found!r})")
+        if not isinstance(data.get("config"), dict):
+            raise InputError("'config' must be a table of run settings")
+        config = RunConfig.from_dict(data["config"])
+        graph = SubgoalGraph.from_json(data["graph"], file=str(path))
     return config, graph
 
 
@@ -163,14 +171,30 @@ def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:
     if not path.is_file():
         raise InputError(f"{directory}: no {CURVES_FILE} (has the run made a checkpoint?)")
     rows = []
-    with path.open(newline="", encoding="utf-8") as fh:
-        for row in csv.DictReader(fh):
-            for key in ("step", "interactions", "edge_interactions"):
-                row[key] = int(row[key])
-            for key in ("success_rate", "average_return", "q"):
-                row[key] = float(row[key])
+    text = read_text(path, limit=MAX_JSON_BYTES)
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    try:
+        with reading(path, "curves file"):
+            missing = [c for c in CURVE_COLUMNS if c not in (reader.fieldnames or ())]
+            if missing:
+                raise InputError(f"line 1: missing the column(s) {', '.join(missing)}")
+        for row in reader:
+            _curve_row(row, f"{path}:{reader.line_num}")
             rows.append(row)
+    except csv.Error as err:
+        raise InputError(f"{path}:{reader.line_num}: damaged curves file ({err})") from None
     return rows
+
+
+def _curve_row(row: dict[str, Any], where: str) -> None:
+    """Convert the numbers of one ``curves.csv`` row in place; an error names ``where``."""
+    with reading(where, "curves row"):
+        for key in ("step", "interactions", "edge_interactions"):
+            row[key] = int(row[key])
+        for key in ("success_rate", "average_return", "q"):
+            row[key] = float(row[key])
+        if row["src"] is None or row["dst"] is None:
+            raise InputError("too few columns")
 
 
 def _slug(name: str) -> str:

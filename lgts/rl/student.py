@@ -59,6 +59,7 @@ from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import atomic_write
 from lgts.rl.features import GridCNN
+from lgts.rl.integrity import digest, read_checked, reading, unpickle
 
 #: PPO settings of the LgTS paper's appendix (learning rate, clip, GAE lambda, entropy,
 #: gamma) and ours (rollout length, batch size, epochs, value and gradient terms, and
@@ -215,7 +216,8 @@ class EdgeLearner:
         window: the last episodes, ``(success, return)``.
         totals: ``[episodes, successes]`` since the start.
         calls: the ``train`` calls made on it.
-        saved: ``(calls, model file, envs file)`` of its last checkpoint, if any.
+        saved: ``(calls, model file, envs file, model SHA-256, envs SHA-256)`` of its last
+            checkpoint, if any (the digests None for a checkpoint that recorded none).
     """
 
     edge: Edge
@@ -226,7 +228,7 @@ class EdgeLearner:
     window: deque[tuple[bool, float]]
     totals: list[int] = field(default_factory=lambda: [0, 0])
     calls: int = 0
-    saved: tuple[int, str, str] | None = None
+    saved: tuple[int, str, str, str | None, str | None] | None = None
 
     @property
     def envs(self) -> list[EdgeTaskEnv]:
@@ -380,13 +382,16 @@ class PPOStudent:
             if learner.saved is None or learner.saved[0] != learner.calls:
                 stem = f"{learner.index:02d}-v{learner.calls:06d}"
                 model_file, envs_file = f"{stem}.zip", f"{stem}.envs.pkl"
-                atomic_write(self.checkpoint_dir / model_file, _model_bytes(learner.model))
-                atomic_write(self.checkpoint_dir / envs_file,
-                             pickle.dumps(learner.venv, protocol=pickle.HIGHEST_PROTOCOL))
-                learner.saved = (learner.calls, model_file, envs_file)
+                model_bytes = _model_bytes(learner.model)
+                envs_bytes = pickle.dumps(learner.venv, protocol=pickle.HIGHEST_PROTOCOL)
+                atomic_write(self.checkpoint_dir / model_file, model_bytes)
+                atomic_write(self.checkpoint_dir / envs_file, envs_bytes)
+                learner.saved = (learner.calls, model_file, envs_file, digest(model_bytes),
+                                 digest(envs_bytes))
             edges.append({
                 "src": edge[0], "dst": edge[1], "seed": learner.seed, "calls": learner.calls,
                 "model": learner.saved[1], "envs": learner.saved[2],
+                "model_sha256": learner.saved[3], "envs_sha256": learner.saved[4],
                 "episodes": learner.totals[0], "successes": learner.totals[1],
                 "window": [[int(s), r] for s, r in learner.window],
             })
@@ -409,18 +414,26 @@ class PPOStudent:
         self.learned = {}
         for item in state["edges"]:
             edge = self._edge((item["src"], item["dst"]))
-            with open(self.checkpoint_dir / item["envs"], "rb") as fh:
-                venv = pickle.load(fh)
-            for env in venv.envs:
-                env.attach(self.learned, self.counter)
-            model = PPO.load(self.checkpoint_dir / item["model"], env=venv, device=self.device,
-                             force_reset=False)
+            envs_path = self.checkpoint_dir / str(item["envs"])
+            venv = unpickle(read_checked(envs_path, item.get("envs_sha256"), "environments"),
+                            envs_path, "environments")
+            with reading(envs_path, "environments"):
+                for env in venv.envs:
+                    env.attach(self.learned, self.counter)
+            model_path = self.checkpoint_dir / str(item["model"])
+            raw = read_checked(model_path, item.get("model_sha256"), "model")
+            with reading(model_path, "model"):
+                model = PPO.load(io.BytesIO(raw), env=venv, device=self.device,
+                                 force_reset=False)
+            quiet_logger(model)
             window: deque[tuple[bool, float]] = deque(
                 ((bool(s), float(r)) for s, r in item["window"]), maxlen=self.window)
             self.learners[edge] = EdgeLearner(
                 edge=edge, index=self._index[edge], seed=int(item["seed"]), model=model,
                 venv=venv, window=window, totals=[int(item["episodes"]), int(item["successes"])],
-                calls=int(item["calls"]), saved=(int(item["calls"]), item["model"], item["envs"]),
+                calls=int(item["calls"]), saved=(int(item["calls"]), item["model"], item["envs"],
+                                                 item.get("model_sha256"),
+                                                 item.get("envs_sha256")),
             )
         for src, dst in state["learned"]:
             self.mark_learned((src, dst))
@@ -454,6 +467,7 @@ class PPOStudent:
         settings = dict(self.settings)
         policy = settings.pop("policy")
         model = PPO(policy, venv, seed=seed, device=self.device, verbose=0, **settings)
+        quiet_logger(model)
         learner = EdgeLearner(edge=edge, index=index, seed=seed, model=model, venv=venv,
                               window=deque(maxlen=self.window))
         self.learners[edge] = learner
@@ -503,6 +517,18 @@ def set_global_rng_state(state: Mapping[str, Any]) -> None:
     version, internal, gauss = state["python"]
     words = np.frombuffer(base64.b64decode(internal), dtype="<u4")
     random.setstate((version, tuple(int(w) for w in words), gauss))
+
+
+def quiet_logger(model: PPO) -> None:
+    """Give ``model`` a logger that writes nowhere.
+
+    Without one, every ``learn`` call makes stable-baselines3 configure its default
+    logger, which creates an empty ``SB3-<date>`` folder in the temporary directory
+    (one per teacher step). The student reads nothing from that logger.
+    """
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
 
 
 def _b64(data: bytes) -> str:

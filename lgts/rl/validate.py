@@ -1,0 +1,200 @@
+"""Checks of a training run's settings, made before anything is built or written.
+
+:class:`~lgts.rl.rundir.RunConfig` calls :func:`check_run_settings` when it is built,
+so a bad ``--env``, ``--env-kwargs``, ``--ppo`` or count is refused before a run
+directory exists, and a hand-edited ``run.json`` is refused on ``--resume`` with the
+same words. Imports neither torch nor stable-baselines3 (nor Minigrid).
+
+Examples:
+    >>> check_ppo_kwargs({"n_epochs": 10, "learning_rate": 3e-4})
+    >>> check_ppo_kwargs({"n_epoch": 10})
+    Traceback (most recent call last):
+    ...
+    lgts.errors.UnknownNameError: --ppo: unknown PPO setting 'n_epoch'; did you mean 'n_epochs'?
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from lgts.errors import InputError, UnknownNameError
+from lgts.validate import check_float, check_int
+
+#: The largest grid size of an environment (observations grow with its square).
+MAX_SIZE = 64
+#: The most torch threads and environment copies per edge.
+MAX_THREADS = 256
+MAX_N_ENVS = 256
+#: The largest step counts (an episode's horizon, a teacher step, a window).
+MAX_STEPS = 10**7
+
+_Check = Callable[[str, Any], Any]
+
+
+def _int(low: int, high: int) -> _Check:
+    return lambda name, value: check_int(name, value, low=low, high=high)
+
+
+def _float(low: float, high: float, *, low_open: bool = False) -> _Check:
+    return lambda name, value: check_float(name, value, low=low, high=high, low_open=low_open)
+
+
+def _optional(check: _Check) -> _Check:
+    return lambda name, value: None if value is None else check(name, value)
+
+
+def _bool(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise InputError(f"{name} must be true or false, got {value!r}")
+    return value
+
+
+def _net_arch(name: str, value: Any) -> Any:
+    layers = value
+    if isinstance(value, dict):
+        for key, item in value.items():
+            if key not in ("pi", "vf"):
+                raise UnknownNameError("net_arch key", key, ("pi", "vf"), where=name)
+            _net_arch(f"{name}.{key}", item)
+        return value
+    if not isinstance(layers, list):
+        raise InputError(f"{name} must be a list of layer widths, got {value!r}")
+    for width in layers:
+        check_int(f"{name} layer width", width, low=1, high=4096)
+    return value
+
+
+_FEATURES = {"features_dim": _int(1, 4096), "hidden": _int(1, 4096), "kernel_size": _int(1, 8)}
+
+
+def _features_kwargs(name: str, value: Any) -> Any:
+    if not isinstance(value, dict):
+        raise InputError(f"{name} must be a table, got {value!r}")
+    for key, item in value.items():
+        if key not in _FEATURES:
+            raise UnknownNameError("features setting", key, _FEATURES, where=name)
+        _FEATURES[key](f"{name}.{key}", item)
+    return value
+
+
+_POLICY = {"net_arch": _net_arch, "ortho_init": _bool, "features_extractor_kwargs":
+           _features_kwargs}
+
+
+def _policy_kwargs(name: str, value: Any) -> Any:
+    if not isinstance(value, dict):
+        raise InputError(f"{name} must be a table (JSON object), got {value!r}")
+    for key, item in value.items():
+        if key not in _POLICY:
+            raise UnknownNameError("policy setting", key, _POLICY, where=name)
+        _POLICY[key](f"{name}.{key}", item)
+    return value
+
+
+#: The PPO settings ``--ppo`` may give, each with its check (type and range).
+PPO_CHECKS: dict[str, _Check] = {
+    "learning_rate": _float(0, 1, low_open=True),
+    "n_steps": _int(2, MAX_STEPS),
+    "batch_size": _int(2, MAX_STEPS),
+    "n_epochs": _int(1, 1000),
+    "gamma": _float(0, 1),
+    "gae_lambda": _float(0, 1),
+    "clip_range": _float(0, 10, low_open=True),
+    "clip_range_vf": _optional(_float(0, 10, low_open=True)),
+    "normalize_advantage": _bool,
+    "ent_coef": _float(0, 1000),
+    "vf_coef": _float(0, 1000),
+    "max_grad_norm": _float(0, 1e6, low_open=True),
+    "use_sde": _bool,
+    "sde_sample_freq": _int(-1, MAX_STEPS),
+    "target_kl": _optional(_float(0, 1000, low_open=True)),
+    "stats_window_size": _int(1, MAX_STEPS),
+    "policy_kwargs": _policy_kwargs,
+}
+
+#: The environment keywords ``--env-kwargs`` may give, each with its check.
+ENV_CHECKS: dict[str, _Check] = {
+    "size": _int(1, MAX_SIZE),
+    "max_steps": _optional(_int(1, MAX_STEPS)),
+}
+
+
+def check_ppo_kwargs(ppo_kwargs: Mapping[str, Any], where: str = "--ppo") -> None:
+    """Refuse an unknown PPO setting or a value of the wrong type or range.
+
+    Raises:
+        UnknownNameError: a key that is not a PPO setting (with the nearest one).
+        InputError: a value of the wrong type or out of range (quoted).
+    """
+    if not isinstance(ppo_kwargs, Mapping):
+        raise InputError(f"{where} must be a table of PPO settings, got {ppo_kwargs!r}")
+    for key, value in ppo_kwargs.items():
+        check = PPO_CHECKS.get(key)
+        if check is None:
+            raise UnknownNameError("PPO setting", key, PPO_CHECKS, where=where)
+        check(f"{where} {key}", value)
+
+
+def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kwargs") -> None:
+    """Refuse an environment that is not an LgTS domain, or keywords it does not take.
+
+    Training needs the labelled environments of :data:`lgts.envs.ENV_IDS` (a Gymnasium
+    id such as ``CartPole-v1`` has no propositions to learn edges from); they take
+    ``size`` (up to :data:`MAX_SIZE`) and ``max_steps``. A size below the domain's
+    minimum is refused when the environment is made.
+
+    Raises:
+        UnknownNameError: an unknown environment or keyword (with the nearest one).
+        InputError: a keyword's value of the wrong type or out of range.
+    """
+    import lgts.envs
+
+    if not isinstance(env_id, str) or env_id not in lgts.envs.ENV_IDS:
+        raise UnknownNameError("LgTS environment", str(env_id), lgts.envs.ENV_IDS,
+                               where="--env")
+    if not isinstance(env_kwargs, Mapping):
+        raise InputError(f"{where} must be a table of keywords, got {env_kwargs!r}")
+    for key, value in env_kwargs.items():
+        check = ENV_CHECKS.get(key)
+        if check is None:
+            raise UnknownNameError(f"keyword of {env_id}", key, ENV_CHECKS, where=where)
+        check(f"{where} {key}", value)
+
+
+def check_run_settings(config: Any) -> None:
+    """Check what :class:`~lgts.rl.rundir.RunConfig` does not: names, types and bounds.
+
+    Raises:
+        InputError: a setting is unknown, of the wrong type or out of range.
+    """
+    check_env(config.env, config.env_kwargs)
+    check_ppo_kwargs(config.ppo_kwargs)
+    if not isinstance(config.graph, str) or not config.graph:
+        raise InputError(f"graph must be a file name, got {config.graph!r}")
+    if config.threads is not None:
+        check_int("threads", config.threads, low=1, high=MAX_THREADS)
+    check_int("n_envs", config.n_envs, low=1, high=MAX_N_ENVS)
+    for name in ("horizon", "window", "interactions_per_step", "checkpoint_every"):
+        check_int(name, getattr(config, name), low=1, high=MAX_STEPS)
+    check_int("eval_episodes", config.eval_episodes, low=0, high=MAX_STEPS)
+    check_int("seed", config.seed, low=0, high=2**32 - 1)
+    _bool("eval_deterministic", config.eval_deterministic)
+
+
+def make_checked_env(make: Callable[[], Any], env_id: str, env_kwargs: Mapping[str, Any]) -> Any:
+    """``make()``, with the environment's own refusal turned into an error naming the flag.
+
+    Raises:
+        InputError: the environment refused its keywords (a size below its minimum).
+    """
+    try:
+        return make()
+    except (TypeError, ValueError) as err:
+        shown = " ".join(f"{k}={v!r}" for k, v in env_kwargs.items()) or "(none)"
+        message = str(err).split("\n")[0]
+        raise InputError(f"--env {env_id} --env-kwargs {shown}: {message}") from None
+
+
+__all__ = ["ENV_CHECKS", "MAX_N_ENVS", "MAX_SIZE", "MAX_THREADS", "PPO_CHECKS", "check_env",
+           "check_ppo_kwargs", "check_run_settings", "make_checked_env"]
