@@ -18,6 +18,8 @@ from lgts.io import atomic_write, read_json
 
 #: What :func:`plot_curves` can draw: curves.csv column -> axis label.
 METRICS = {"success_rate": "success rate", "average_return": "average return", "q": "teacher Q"}
+#: The image formats (file suffixes) :func:`plot_curves` writes.
+IMAGE_FORMATS = ("png", "pdf", "svg")
 
 
 def plot_curves(
@@ -53,6 +55,10 @@ def plot_curves(
 
     if metric not in METRICS:
         raise UnknownNameError("metric", metric, METRICS)
+    suffix = Path(output).suffix.lstrip(".").lower() or "png"
+    if suffix not in IMAGE_FORMATS:
+        raise UnknownNameError("image format", suffix, IMAGE_FORMATS,
+                               where=f"{os.fspath(output)}")
     directory = Path(directory)
     config, graph = read_run(directory)
     rows = read_curves(directory)
@@ -88,7 +94,6 @@ def plot_curves(
     axes.legend(fontsize="small", loc="best")
     axes.set_title(title if title is not None else
                    f"{config.approach} on {config.env}, seed {config.seed}")
-    suffix = Path(output).suffix.lstrip(".").lower() or "png"
     buffer = io.BytesIO()
     figure.savefig(buffer, format=suffix, dpi=dpi)
     atomic_write(output, buffer.getvalue())
@@ -97,19 +102,23 @@ def plot_curves(
 
 def _convergence(directory: Path) -> tuple[dict[tuple[str, str], int], dict[tuple[str, str], str]]:
     """Edge -> interactions at convergence, and edge -> status, from the result or checkpoint."""
+    from lgts.rl.integrity import reading
     from lgts.rl.rundir import CHECKPOINT_DIR, RESULT_FILE, STATE_FILE
 
     result_path = directory / RESULT_FILE
     if result_path.is_file():
         result = read_json(result_path)
-        converged = {(e["src"], e["dst"]): e["converged_at"] for e in result["edges"]
-                     if e.get("converged_at") is not None}
-        status = {(e["src"], e["dst"]): e["status"] for e in result["edges"]}
+        with reading(result_path, "result file"):
+            converged = {(e["src"], e["dst"]): int(e["converged_at"]) for e in result["edges"]
+                         if e.get("converged_at") is not None}
+            status = {(e["src"], e["dst"]): str(e["status"]) for e in result["edges"]}
         return converged, status
     state_path = directory / CHECKPOINT_DIR / STATE_FILE
     if state_path.is_file():
-        teacher = read_json(state_path)["teacher"]
-        converged = {(s, d): n for s, d, n in teacher["converged_at"]}
-        edges = [tuple(e) for e in teacher["graph"]["edges"]]
-        return converged, dict(zip(edges, teacher["status"]))
+        state = read_json(state_path)
+        with reading(state_path, "checkpoint"):
+            teacher = state["teacher"]
+            converged = {(s, d): int(n) for s, d, n in teacher["converged_at"]}
+            edges = [(str(e[0]), str(e[1])) for e in teacher["graph"]["edges"]]
+            return converged, dict(zip(edges, teacher["status"]))
     return {}, {}

@@ -16,12 +16,14 @@ from typing import Any
 
 @dataclass
 class Reply:
-    """One scripted reply: status, body bytes, headers, and a delay before answering."""
+    """One scripted reply: status, body bytes, headers, a delay before answering, and
+    ``drip`` seconds between the body's bytes (0: the body at once)."""
 
     status: int = 200
     body: bytes = b""
     headers: dict[str, str] = field(default_factory=dict)
     delay: float = 0.0
+    drip: float = 0.0
 
 
 def answer(text: str | None, model: str = "fake-model", finish_reason: str = "stop") -> Reply:
@@ -50,6 +52,11 @@ def raw(body: bytes, code: int = 200) -> Reply:
 def slow(reply: Reply, seconds: float) -> Reply:
     """``reply``, sent only after ``seconds``."""
     return Reply(reply.status, reply.body, reply.headers, seconds)
+
+
+def dripping(reply: Reply, seconds: float) -> Reply:
+    """``reply`` with one byte of its body every ``seconds``."""
+    return Reply(reply.status, reply.body, reply.headers, reply.delay, seconds)
 
 
 class FakeOpenAI:
@@ -85,7 +92,13 @@ class FakeOpenAI:
                         self.send_header(key, value)
                     self.send_header("Content-Length", str(len(reply.body)))
                     self.end_headers()
-                    self.wfile.write(reply.body)
+                    if not reply.drip:
+                        self.wfile.write(reply.body)
+                    for index in range(len(reply.body) if reply.drip else 0):
+                        self.wfile.write(reply.body[index:index + 1])
+                        self.wfile.flush()
+                        if server._stop.wait(reply.drip):
+                            return
                 except (BrokenPipeError, ConnectionResetError):
                     pass  # the client gave up (a timeout test)
 

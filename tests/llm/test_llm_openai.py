@@ -7,7 +7,7 @@ import socket
 import time
 
 import pytest
-from fake_server import answer, raw, slow, status
+from fake_server import answer, dripping, raw, slow, status
 
 from lgts.domain import load_domain
 from lgts.errors import InputError, LLMError
@@ -209,3 +209,97 @@ def test_credentials_in_url_are_refused():
     with pytest.raises(InputError, match="must not hold a user or password") as info:
         OpenAIBackend("m", "http://user:secret@127.0.0.1:9/v1")
     assert "secret" not in str(info.value)
+
+
+# -- secrets and bounds ------------------------------------------------------------------
+
+KEY = "sk-test-0123456789abcdef"
+
+
+def test_redirect_is_refused_and_the_key_goes_nowhere(fake_openai, monkeypatch):
+    from fake_server import FakeOpenAI
+
+    monkeypatch.setenv("LGTS_API_KEY", KEY)
+    with FakeOpenAI() as other:
+        other.script(answer("stolen"))
+        target = other.base_url + "/chat/completions"
+        for code in (301, 302, 303, 307, 308):
+            fake_openai.script(status(code, "", {"Location": target}))
+            with pytest.raises(LLMError, match=rf"HTTP {code} redirects to {target}.*"
+                                               "--base-url"):
+                _backend(fake_openai).complete(_messages(), temperature=0, seed=0)
+        assert other.requests == []  # never contacted, so never sent the key
+    assert all(r["headers"].get("Authorization") == f"Bearer {KEY}"
+               for r in fake_openai.requests)
+
+
+def test_the_key_is_scrubbed_from_errors_and_answers(fake_openai, monkeypatch):
+    monkeypatch.setenv("LGTS_API_KEY", KEY)
+    fake_openai.script(status(401, f'{{"error": "invalid key {KEY}"}}'))
+    with pytest.raises(LLMError) as info:
+        _backend(fake_openai).complete(_messages(), temperature=0, seed=0)
+    assert KEY not in str(info.value) and "invalid key ***" in str(info.value)
+    fake_openai.script(raw(b'{"error": {"message": "bad key ' + KEY.encode() + b'"}}'))
+    with pytest.raises(LLMError) as info:
+        _backend(fake_openai).complete(_messages(), temperature=0, seed=0)
+    assert KEY not in str(info.value)
+    fake_openai.script(answer(f"your key is {KEY}", model=f"m-{KEY}"))
+    completion = _backend(fake_openai).complete(_messages(), temperature=0, seed=0)
+    assert completion.text == "your key is ***" and completion.model == "m-***"
+
+
+def test_the_key_is_not_in_the_recorded_llm_json(fake_openai, monkeypatch, tmp_path):
+    from lgts.cli import main
+
+    monkeypatch.setenv("LGTS_API_KEY", KEY)
+    fake_openai.script(answer(GOOD.replace("Sequence 2", f"note {KEY}\nSequence 2")))
+    out = tmp_path / "llm.json"
+    assert main(["propose", "doorkey", "--llm", "openai", "--base-url", fake_openai.base_url,
+                 "--model", "m", "-n", "2", "-q", "-o", str(out)]) == 0
+    assert KEY not in out.read_text() and "***" in out.read_text()
+
+
+def test_timeout_is_a_deadline_for_the_whole_request(fake_openai):
+    # A byte every 0.1 s keeps every socket read well within 0.5 s; the whole answer
+    # would take over 10 s.
+    fake_openai.script(dripping(answer("x" * 100), 0.1))
+    backend = _backend(fake_openai, timeout=0.5, retries=0)
+    began = time.monotonic()
+    with pytest.raises(LLMError, match=r"no answer within 0.5 s"):
+        backend.complete(_messages(), temperature=0, seed=0)
+    assert time.monotonic() - began < 5  # a bound, not a timing: the drip takes > 10 s
+
+
+def test_an_oversized_answer_is_refused(fake_openai, monkeypatch):
+    import lgts.llm.openai_compat as oc
+
+    monkeypatch.setattr(oc, "MAX_RESPONSE_BYTES", 1000)
+    fake_openai.script(answer("x" * 5000))
+    with pytest.raises(LLMError, match="the answer is larger than 1,000 bytes"):
+        _backend(fake_openai, retries=0).complete(_messages(), temperature=0, seed=0)
+
+
+@pytest.mark.parametrize("body", [
+    b"[" * 100_000 + b"]" * 100_000,
+    b'{"choices": ' + b"1" * 5000 + b"}",
+    b"\xff\xfe\x00garbage",
+], ids=["deep", "huge-int", "binary"])
+def test_malformed_bodies_are_llm_errors(fake_openai, body):
+    fake_openai.script(raw(body))
+    with pytest.raises(LLMError, match="the answer is not JSON"):
+        _backend(fake_openai, retries=0).complete(_messages(), temperature=0, seed=0)
+
+
+@pytest.mark.parametrize("options,message", [
+    ({"base_url": "http://[::1/v1"}, "is malformed"),
+    ({"base_url": "http://127.0.0.1:99999/v1"}, "is malformed"),
+    ({"base_url": "http://127.0.0.1/ v1"}, "without spaces"),
+    ({"timeout": float("nan")}, "timeout must be"),
+    ({"timeout": 1e300}, "timeout must be"),
+    ({"retries": -1}, "retries must be"),
+    ({"max_tokens": -5}, "max_tokens must be"),
+], ids=["ipv6", "port", "space", "nan", "huge-timeout", "retries", "max-tokens"])
+def test_bad_settings_are_input_errors(options, message):
+    options = {"model": "m", "base_url": "http://127.0.0.1:1/v1", **options}
+    with pytest.raises(InputError, match=message):
+        OpenAIBackend(**options)
