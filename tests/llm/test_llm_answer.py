@@ -198,3 +198,34 @@ def test_deeply_negated_state_reads_without_recursion():
     while isinstance(node, F.Not):
         depth, node = depth + 1, node.arg
     assert depth == 3000 and node == F.Atom("a")
+
+
+# -- bounded work ------------------------------------------------------------------------
+
+def test_an_answer_over_the_size_limit_is_an_error():
+    from lgts.errors import InputError
+    from lgts.llm.answer import MAX_ANSWER_CHARS
+
+    with pytest.raises(InputError, match="more than the limit of 200,000"):
+        read_answer("x" * (MAX_ANSWER_CHARS + 1))
+
+
+def test_a_long_unreadable_line_is_parsed_a_bounded_number_of_times(monkeypatch):
+    # Before the bound, every later atom of a line that did not parse started another
+    # parse of the rest of the line: quadratic in its length.
+    import lgts.llm.answer as answer
+
+    calls = []
+    real = answer._parse
+    monkeypatch.setattr(answer, "_parse", lambda text, *a, **k: (calls.append(len(text)),
+                                                                 real(text, *a, **k))[1])
+    line = "At(A) x " * 5000
+    read = read_answer(line)
+    assert len(read.problems) == 1 and len(calls) <= 1 + answer.MAX_RESCUES
+    assert sum(calls) <= 3 * len(line)
+    assert len(read.problems[0]) < 300  # the segment is quoted shortened
+
+
+def test_chatter_before_a_path_is_still_rescued():
+    read = read_answer("Key_2 works too, e.g. At(A) -> Holding(K) -> At(G) (")
+    assert [len(p.states) for p in read.paths] == [3]

@@ -69,3 +69,30 @@ def test_reprompt_names_problems():
     assert "I need 4 valid distinct sequences and have none so far" in text
     assert "beginning with At(OutsideRoom) and ending with At(Green_Goal)" in text
     assert reprompt(load_domain("doorkey"), 4, 3, []).startswith("Your answer had no problem")
+
+
+def test_a_reprompt_lists_a_bounded_number_of_problems():
+    from lgts.llm.prompt import MAX_LISTED_PROBLEMS
+
+    problems = [f"path {i} repeats path 1; dropped" for i in range(2, 200_001)]
+    text = reprompt(load_domain("doorkey"), 4, 1, problems)
+    listed = [line for line in text.splitlines() if line.startswith("- ")]
+    assert len(listed) == MAX_LISTED_PROBLEMS + 1
+    assert listed[-1] == f"- ... and {len(problems) - MAX_LISTED_PROBLEMS} more problems"
+
+
+def test_the_bounds_the_cli_repeats_are_the_librarys():
+    import lgts.cli.propose as cli_propose
+    from lgts.domain import MAX_PATHS
+    from lgts.llm import openai_compat
+    from lgts.llm.propose import MAX_ATTEMPTS, MAX_TEMPERATURE
+
+    assert cli_propose.MAX_PATHS == MAX_PATHS
+    assert cli_propose.MAX_ATTEMPTS == MAX_ATTEMPTS
+    assert cli_propose.MAX_TEMPERATURE == MAX_TEMPERATURE
+    assert cli_propose.MAX_RETRIES == openai_compat.MAX_RETRIES
+    assert cli_propose.MAX_TOKENS == openai_compat.MAX_TOKENS
+    from lgts.cli.render import MAX_SIZE
+    from lgts.rl.validate import MAX_SIZE as TRAIN_MAX_SIZE
+
+    assert MAX_SIZE == TRAIN_MAX_SIZE
