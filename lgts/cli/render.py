@@ -6,9 +6,11 @@ import argparse
 import io
 from typing import Any
 
-#: The largest grid (``--size``; lgts.rl.validate.MAX_SIZE) and tile (``--tile-size``).
+#: The largest grid (``--size``; lgts.rl.validate.MAX_SIZE), tile (``--tile-size``) and
+#: image side in pixels (size times tile).
 MAX_SIZE = 64
-MAX_TILE = 256
+MAX_TILE = 64
+MAX_PIXELS = 4096
 
 
 def register(sub: Any) -> None:
@@ -50,6 +52,10 @@ def _run(args: argparse.Namespace) -> int:
             raise UnknownNameError("environment", args.env_id, lgts.envs.ENV_IDS)
     if args.tile_size < 1:
         raise InputError(f"--tile-size must be positive, got {args.tile_size!r}")
+    side = (args.size or 10) * args.tile_size
+    if side > MAX_PIXELS:
+        raise InputError(f"--size {args.size or 10} with --tile-size {args.tile_size} draws "
+                         f"{side} px a side, more than {MAX_PIXELS}; use a smaller tile")
     kwargs: dict[str, Any] = {"render_mode": "rgb_array"}
     if args.size is not None:
         kwargs["size"] = args.size

@@ -186,7 +186,7 @@ def parse_pairs(items: list[str] | None, flag: str) -> dict[str, Any]:
             raise InputError(f"{flag}: expected KEY=VALUE with KEY a Python name, got {item!r}")
         try:
             value = json.loads(text)
-        except json.JSONDecodeError:
+        except (ValueError, RecursionError):  # not JSON (or too deep, or a huge integer)
             value = text
         out[key] = value
     return out
