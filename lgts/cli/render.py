@@ -61,12 +61,20 @@ def _run(args: argparse.Namespace) -> int:
         kwargs["size"] = args.size
     if args.env_id in lgts.envs.ENV_IDS or args.env_id.startswith("MiniGrid-"):
         kwargs["tile_size"] = args.tile_size
-    env = gymnasium.make(args.env_id, **kwargs)
     try:
-        env.reset(seed=args.seed)
-        image = env.render()
-    finally:
-        env.close()
+        env = gymnasium.make(args.env_id, **kwargs)
+        try:
+            env.reset(seed=args.seed)
+            image = env.render()
+        finally:
+            env.close()
+    except (gymnasium.error.Error, TypeError, ValueError) as err:
+        if isinstance(err, InputError):
+            raise
+        raise InputError(f"{args.env_id}: cannot render it: {type(err).__name__}: "
+                         f"{str(err).splitlines()[0] if str(err) else ''}") from None
+    if getattr(image, "ndim", 0) != 3:
+        raise InputError(f"{args.env_id}: its renderer gave no RGB image")
     data = encode_png(image)
     write_output(data, args.output)
     if args.output != "-":

@@ -129,9 +129,9 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
                if value is None]
     if missing:
         raise InputError(f"{' and '.join(missing)} required (or --resume DIR)")
-    import lgts.envs
+    from lgts.rl.validate import check_env
 
-    lgts.envs.make(args.env).close()  # an unknown id fails here, with did-you-mean
+    check_env(args.env, {})  # not an LgTS domain: fails here, with did-you-mean
     graph, approach = load_graph(args.graph, args.domain)
     approach = args.approach or approach
     settings: dict[str, Any] = {

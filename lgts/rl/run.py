@@ -23,6 +23,10 @@ same machine with the same torch thread count, continues exactly as the uninterr
 run would have: the same seed gives the same ``result.json``, resumed or not.
 
 The environment pickles are loaded on resume: resume only runs you trust (your own).
+``state.json`` records the SHA-256 of every file it names and the settings of
+``run.json``; a damaged file or an edited ``run.json`` is refused on resume, naming the
+file (:mod:`lgts.rl.integrity`). One process at a time runs a run directory (a lock on
+``.lock`` in it, held while :meth:`TrainingRun.run` runs).
 
 Seeds: the run's seed is split (numpy ``SeedSequence.spawn``) into the teacher's, the
 student's (each edge derives its own from it) and the evaluation's.
