@@ -37,5 +37,6 @@ def _run(args: argparse.Namespace) -> int:
 
     output = args.output if args.output is not None else Path(args.directory) / "curves.png"
     path = plot_curves(args.directory, output, metric=args.metric, title=args.title)
-    print(f"wrote {path}")
+    if str(output) != "-":
+        print(f"wrote {path}")
     return 0

@@ -16,7 +16,7 @@ from datetime import datetime, timezone
 from typing import Any
 
 from lgts.domain import MAX_PATHS, Domain
-from lgts.errors import LLMError
+from lgts.errors import InputError, LLMError
 from lgts.llm.backends import ChatBackend, Message
 from lgts.llm.check import judge_answer
 from lgts.llm.prompt import build_prompt, list_problems, reprompt
@@ -89,7 +89,10 @@ def propose(
     for k in range(max_attempts):
         temp, attempt_seed = attempt_sampling(k, temperature, temperature_step, seed)
         completion = backend.complete(messages, temperature=temp, seed=attempt_seed)
-        result = judge_answer(completion.text, domain, known=collected)
+        try:
+            result = judge_answer(completion.text, domain, known=collected)
+        except InputError as err:  # an answer over the size limit
+            raise LLMError(f"attempt {k + 1} ({backend.provenance()}): {err}") from None
         collected += result.valid
         attempt: dict[str, Any] = {
             "temperature": temp,

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from lgts.errors import InputError
-from lgts.io import atomic_write, read_json
+from lgts.io import read_json, write_output
 
 #: What :func:`plot_curves` can draw: curves.csv column -> axis label.
 METRICS = {"success_rate": "success rate", "average_return": "average return", "q": "teacher Q"}
@@ -35,7 +35,8 @@ def plot_curves(
     Args:
         directory: a run directory (``curves.csv``, and ``result.json`` or the last
             checkpoint for the convergence points).
-        output: the image file; its suffix picks the format (``.png``, ``.pdf``, ``.svg``).
+        output: the image file; its suffix picks the format (``.png``, ``.pdf``, ``.svg``);
+            ``-`` writes a PNG to standard output.
         metric: a key of :data:`METRICS`.
         title: the figure title (default: approach, environment and seed).
         dpi: resolution of raster formats.
@@ -96,7 +97,7 @@ def plot_curves(
                    f"{config.approach} on {config.env}, seed {config.seed}")
     buffer = io.BytesIO()
     figure.savefig(buffer, format=suffix, dpi=dpi)
-    atomic_write(output, buffer.getvalue())
+    write_output(buffer.getvalue(), output)  # "-": standard output
     return Path(output)
 
 

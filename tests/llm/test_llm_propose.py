@@ -139,3 +139,10 @@ def test_replay_bad_file(tmp_path):
 def test_unknown_backend():
     with pytest.raises(UnknownNameError, match="unknown LLM backend 'opnai'; did you mean"):
         make_backend("opnai")
+
+
+def test_an_oversized_answer_stops_the_proposal_naming_the_attempt():
+    from lgts.errors import LLMError
+
+    with pytest.raises(LLMError, match=r"attempt 1 .*more than the limit of 200,000"):
+        propose(load_domain("doorkey"), Scripted("At(OutsideRoom) " * 20_000))
