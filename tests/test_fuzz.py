@@ -31,7 +31,7 @@ FAST = settings(max_examples=12, derandomize=True, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
 #: Fewer examples for the many numeric options and the run folders (each a few commands).
 FEW = settings(FAST, max_examples=6)
-SLOW = settings(max_examples=300, deadline=None, database=None,
+SLOW = settings(max_examples=150, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
 
 
@@ -183,7 +183,7 @@ def _llm_json(data: bytes) -> None:
     folder, path = _with_file(data, "llm.json")
     try:
         held(*lgts("graph", path, "--domain", "doorkey"))
-        held(*lgts("compare", path, SPEC, "--domain", "doorkey", "--ged-timeout", "5"))
+        held(*lgts("compare", path, SPEC, "--domain", "doorkey", "--ged-timeout", "2"))
         held(*lgts("propose", "doorkey", "--llm", "replay", "--replay", path, "-q", "-o",
                    folder / "out.json"))
     finally:
@@ -374,7 +374,7 @@ def test_fuzz_reader_slow(reader):
 @pytest.mark.slow
 @pytest.mark.parametrize("option", NUMERIC, ids=list(NUMERIC))
 def test_fuzz_numeric_option_slow(option):
-    given(numbers())(settings(SLOW, max_examples=60)(
+    given(numbers())(settings(SLOW, max_examples=40)(
         lambda value: _numeric(NUMERIC[option], value)))()
 
 

@@ -116,7 +116,7 @@ def test_bad_inputs_exit_2(doorkey, tmp_path, capsys):
     assert main(["compare", str(doorkey / "llm.json"), str(bad_spec)]) == 2
     assert "bad.ltlf:1:" in capsys.readouterr().err
     assert main(["compare", str(doorkey / "llm.json"), str(oracle), "--ged-timeout", "0"]) == 2
-    assert "--ged-timeout must be positive" in capsys.readouterr().err
+    assert "argument --ged-timeout: must be a finite number" in capsys.readouterr().err
 
 
 def test_imports_neither_torch_nor_stable_baselines3(doorkey, root):

@@ -73,7 +73,8 @@ def test_dialect_line_is_honoured(tmp_path, capsys):
         (["missing.ltlf"], "missing.ltlf: no such file"),
         (["{spec}", "--backend", "mna"], "unknown backend 'mna'; did you mean 'mona'?"),
         (["{spec}", "--format", "hao"], "unknown format 'hao'; did you mean 'hoa'?"),
-        (["{spec}", "--timeout", "0"], "--timeout must be positive, got 0.0"),
+        (["{spec}", "--timeout", "0"], "argument --timeout: must be a finite number in "
+                                       "(0, 86400], got 0.0"),
         (["{bad}"], "bad.ltlf:1:4: unexpected end of input at line 1, column 4"),
         (["{binary}"], "not a UTF-8 text file"),
         (["{dir}"], "is a directory"),
