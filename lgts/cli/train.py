@@ -27,7 +27,7 @@ _RUN_FLAGS = {
 
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
-    from lgts.cli.simulate import DEFAULT_BUDGET
+    from lgts.curriculum.config import DEFAULT_BUDGET
 
     p = sub.add_parser(
         "train",
@@ -57,7 +57,9 @@ def register(sub: Any) -> None:
     p.add_argument("--teacher", metavar="NAME", default=None,
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
-                   default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
+                   default=None,
+                   help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
+                        "robust), q_init (zero, max or a number), ...")
     from lgts.cli._common import int_option, seed_option
 
     p.add_argument("--budget", type=int_option(0), default=None, metavar="N",
@@ -65,7 +67,8 @@ def register(sub: Any) -> None:
     p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
                    help="the run's seed (0)")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions per teacher step (1000)")
+                   help="interactions the teacher asks for per step (1000); PPO spends "
+                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
                    help="step limit of an edge episode (100)")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
@@ -122,6 +125,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _create(args: argparse.Namespace) -> tuple[Any, Path]:
+    from lgts.cli._common import warn_graph
     from lgts.errors import InputError
     from lgts.rl.rundir import DEFAULT_BUDGET, RunConfig, load_graph
 
@@ -133,6 +137,7 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
 
     check_env(args.env, {})  # not an LgTS domain: fails here, with did-you-mean
     graph, approach = load_graph(args.graph, args.domain)
+    warn_graph(graph)
     approach = args.approach or approach
     settings: dict[str, Any] = {
         "env": args.env, "graph": args.graph, "approach": approach, "domain": args.domain,
@@ -203,6 +208,9 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
     k = run.config.eval_episodes
     if data["converged"] and k:
         lines.append(f"success rate (chained, {k} episodes): {data['success_rate']:.3f}")
+        if data.get("spec_success_rate") is not None:
+            lines.append(f"spec success rate (oracle accepts the trace): "
+                         f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")
