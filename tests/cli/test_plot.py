@@ -74,6 +74,6 @@ def test_plot_draws_a_dashed_line_per_converged_edge(run_dir):
 def test_plot_errors_exit_2(tmp_path, run_dir, capsys):
     assert plot(tmp_path) == 2
     assert "not a run directory" in capsys.readouterr().err
-    with pytest.raises(SystemExit) as exit_info:  # argparse rejects the choice
-        lgts_cli.main(["plot", str(run_dir), "--metric", "loss"])
-    assert exit_info.value.code == 2
+    # argparse rejects the choice; main returns its status
+    assert lgts_cli.main(["plot", str(run_dir), "--metric", "loss"]) == 2
+    assert "invalid choice: 'loss'" in capsys.readouterr().err
