@@ -41,6 +41,8 @@ COMMANDS = (
     "train",
     "evaluate",
     "plot",
+    "experiment",
+    "report",
 )
 
 
