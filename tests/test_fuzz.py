@@ -272,6 +272,10 @@ NUMERIC = {
                       "--size"],
     "render --tile-size": ["render", "LgTS-DoorKey-v0", "--size", "7", "-o", "{tmp}/x.png",
                            "--tile-size"],
+    "report --ged-timeout": ["report", "{tmp}", "--ged-timeout"],
+    "experiment --workers": ["experiment", "{tmp}/none.toml", "--workers"],
+    "experiment --ray-steps": ["experiment", "{tmp}/none.toml", "--ray-steps"],
+    "experiment --budget": ["experiment", "{tmp}/none.toml", "--budget"],
 }
 for _flag in ("--budget", "--seed", "--interactions-per-step", "--horizon", "--n-envs",
               "--window", "--eval-episodes", "--checkpoint-every", "--threads"):

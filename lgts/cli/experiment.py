@@ -31,15 +31,17 @@ def register(sub: Any) -> None:
     p.add_argument("file", metavar="FILE.toml", help="the sweep file")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="the sweep's folder (default runs/FILE: the sweep file's name)")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
+    from lgts.cli._common import int_option
+
+    p.add_argument("--workers", type=int_option(1, 256), default=None, metavar="N",
                    help="jobs at once (default: one per core; with --ray: the cluster's CPUs)")
     p.add_argument("--ray", metavar="auto|ADDRESS", default=None,
                    help="run the jobs as Ray tasks: 'auto' (the Ray instance on this machine, "
                         "started if none runs) or a cluster's address (ray start --head)")
-    p.add_argument("--ray-steps", type=int, default=None, metavar="N",
+    p.add_argument("--ray-steps", type=int_option(1, 10**7), default=None, metavar="N",
                    help="teacher steps a Ray task runs before it sends the run directory "
                         "back (default 50)")
-    p.add_argument("--budget", type=int, default=None, metavar="N",
+    p.add_argument("--budget", type=int_option(0), default=None, metavar="N",
                    help="the budget of every job (replaces the file's, overrides included)")
     p.add_argument("--seeds", metavar="LIST", default=None,
                    help="seeds instead of the file's: 0,1,2 or 0-4")

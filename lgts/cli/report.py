@@ -35,7 +35,9 @@ def register(sub: Any) -> None:
     p.add_argument("--format", choices=tuple(SUFFIX), default="md",
                    help="md (default: Markdown that renders on a code host), csv or latex "
                         "(booktabs)")
-    p.add_argument("--ged-timeout", type=float, default=10.0, metavar="S",
+    from lgts.cli._common import timeout_option
+
+    p.add_argument("--ged-timeout", type=timeout_option(), default=10.0, metavar="S",
                    help="time limit of each graph edit distance (default 10 s)")
     p.set_defaults(func=_run)
 
