@@ -72,7 +72,7 @@ from lgts.rl.rundir import (
     read_run,
 )
 from lgts.rl.student import EdgePolicy, PPOStudent
-from lgts.rl.validate import make_checked_env
+from lgts.rl.validate import check_env, make_checked_env
 
 __all__ = ["TrainingRun", "configure_torch", "default_threads", "evaluate_run"]
 
@@ -115,6 +115,7 @@ class TrainingRun:
                  tensorboard: str | os.PathLike[str] | None = None) -> None:
         import lgts.envs
 
+        check_env(config.env, config.env_kwargs)  # an LgTS environment (lgts.rl.validate)
         self.directory = Path(directory)
         self.config = config
         self.graph = graph
@@ -182,6 +183,8 @@ class TrainingRun:
         """
         directory = Path(directory)
         config, graph = read_run(directory)
+        with reading(directory / RUN_FILE, "run file"):
+            check_env(config.env, config.env_kwargs)
         configure_torch(config.threads)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         state_path = directory / CHECKPOINT_DIR / STATE_FILE

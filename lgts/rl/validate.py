@@ -1,7 +1,8 @@
 """Checks of a training run's settings, made before anything is built or written.
 
 :class:`~lgts.rl.rundir.RunConfig` calls :func:`check_run_settings` when it is built,
-so a bad ``--env``, ``--env-kwargs``, ``--ppo`` or count is refused before a run
+and :class:`~lgts.rl.run.TrainingRun` calls :func:`check_env`, so a bad ``--env``,
+``--env-kwargs``, ``--ppo`` or count is refused before a run
 directory exists, and a hand-edited ``run.json`` is refused on ``--resume`` with the
 same words. Imports neither torch nor stable-baselines3 (nor Minigrid).
 
@@ -153,22 +154,36 @@ def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kw
     if not isinstance(env_id, str) or env_id not in lgts.envs.ENV_IDS:
         raise UnknownNameError("LgTS environment", str(env_id), lgts.envs.ENV_IDS,
                                where="--env")
+    check_env_kwargs(env_kwargs, where, f"keyword of {env_id}")
+
+
+def check_env_kwargs(env_kwargs: Mapping[str, Any], where: str = "--env-kwargs",
+                     kind: str = "environment keyword") -> None:
+    """Refuse environment keywords the LgTS environments do not take (see :func:`check_env`).
+
+    Raises:
+        UnknownNameError: an unknown keyword (with the nearest one).
+        InputError: a value of the wrong type or out of range.
+    """
     if not isinstance(env_kwargs, Mapping):
         raise InputError(f"{where} must be a table of keywords, got {env_kwargs!r}")
     for key, value in env_kwargs.items():
         check = ENV_CHECKS.get(key)
         if check is None:
-            raise UnknownNameError(f"keyword of {env_id}", key, ENV_CHECKS, where=where)
+            raise UnknownNameError(kind, key, ENV_CHECKS, where=where)
         check(f"{where} {key}", value)
 
 
 def check_run_settings(config: Any) -> None:
     """Check what :class:`~lgts.rl.rundir.RunConfig` does not: names, types and bounds.
 
+    The environment id itself is checked by :func:`check_env` when a run is built
+    (settings may name a placeholder environment before one is chosen).
+
     Raises:
         InputError: a setting is unknown, of the wrong type or out of range.
     """
-    check_env(config.env, config.env_kwargs)
+    check_env_kwargs(config.env_kwargs)
     check_ppo_kwargs(config.ppo_kwargs)
     if not isinstance(config.graph, str) or not config.graph:
         raise InputError(f"graph must be a file name, got {config.graph!r}")
@@ -197,4 +212,4 @@ def make_checked_env(make: Callable[[], Any], env_id: str, env_kwargs: Mapping[s
 
 
 __all__ = ["ENV_CHECKS", "MAX_N_ENVS", "MAX_SIZE", "MAX_THREADS", "PPO_CHECKS", "check_env",
-           "check_ppo_kwargs", "check_run_settings", "make_checked_env"]
+           "check_env_kwargs", "check_ppo_kwargs", "check_run_settings", "make_checked_env"]

@@ -35,18 +35,21 @@ def test_dry_run_lists_the_jobs(tmp_path, capsys):
 
 
 def test_a_failed_job_is_recorded_and_the_sweep_goes_on(tmp_path, capsys):
-    extra = "[overrides.agts]\nppo_kwargs = { no_such_keyword = 1 }\n"
+    # valid settings (checked before any job runs) that fail when the model is built:
+    # a 7x7 grid is too small for two 8x8 convolutions
+    extra = ("[overrides.agts]\nppo_kwargs = { policy_kwargs = { features_extractor_kwargs"
+             " = { kernel_size = 8 } } }\n")
     path = write_sweep(tmp_path, seeds=(0,), extra=extra)
     out = tmp_path / "out"
     status, stdout, err = run(capsys, "experiment", path, "--out", out, "--workers", "1",
                               "--no-progress")
     assert status == 1
     assert "1 of 2 jobs finished, 1 failed" in stdout
-    assert "failed: doorkey7/agts-oracle-seed0: TypeError" in stdout
-    assert "FAILED  doorkey7/agts-oracle-seed0: TypeError" in err
+    assert "failed: doorkey7/agts-oracle-seed0: ValueError" in stdout
+    assert "FAILED  doorkey7/agts-oracle-seed0: ValueError" in err
     jobs = {j["id"]: j for j in read_json(out / "sweep.json")["jobs"]}
     failed = jobs["doorkey7/agts-oracle-seed0"]
-    assert failed["status"] == "failed" and "no_such_keyword" in failed["traceback"]
+    assert failed["status"] == "failed" and "too small for two" in failed["traceback"]
     assert jobs["doorkey7/lgts-llm-seed0"]["status"] == "done"
     assert (out / "doorkey7" / "lgts-llm-seed0" / "result.json").is_file()
     # the dry run shows what a rerun would do: skip the finished job, retry the other
@@ -58,7 +61,7 @@ def test_a_failed_job_is_recorded_and_the_sweep_goes_on(tmp_path, capsys):
 @pytest.mark.parametrize(("args", "message"), [
     (["--approaches", "lgtss"], "unknown approach 'lgtss'; did you mean 'lgts'?"),
     (["--seeds", "a"], "--seeds: expected integers or ranges like 0-4, got 'a'"),
-    (["--workers", "0"], "--workers must be at least 1, got 0"),
+    (["--workers", "0"], "argument --workers: must be an integer in [1, 256], got 0"),
     (["--ray-steps", "3"], "--ray-steps needs --ray"),
 ], ids=["approach", "seeds", "workers", "ray-steps"])
 def test_bad_input(tmp_path, capsys, args, message):
