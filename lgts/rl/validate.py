@@ -118,6 +118,7 @@ PPO_CHECKS: dict[str, _Check] = {
 ENV_CHECKS: dict[str, _Check] = {
     "size": _int(1, MAX_SIZE),
     "max_steps": _optional(_int(1, MAX_STEPS)),
+    "num_distractors": _int(0, 100),  # LgTS-DoorKeyDistractors-v0 only
 }
 
 
@@ -142,7 +143,8 @@ def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kw
 
     Training needs the labelled environments of :data:`lgts.envs.ENV_IDS` (a Gymnasium
     id such as ``CartPole-v1`` has no propositions to learn edges from); they take
-    ``size`` (up to :data:`MAX_SIZE`) and ``max_steps``. A size below the domain's
+    ``size`` (up to :data:`MAX_SIZE`), ``max_steps`` and (the distractors domain)
+    ``num_distractors``. A size below the domain's
     minimum is refused when the environment is made.
 
     Raises:
