@@ -30,7 +30,8 @@ if TYPE_CHECKING:
     from lgts.graphs.subgoal import SubgoalGraph
     from lgts.logic.formula import Formula
 
-__all__ = ["LoadedGraph", "load_graph", "load_llm_graph", "load_spec_graph", "resolve_domain"]
+__all__ = ["LoadedGraph", "load_graph", "load_llm_graph", "load_spec_graph", "parse_spec_file",
+           "resolve_domain"]
 
 #: The approach a graph file stands for, by kind of file.
 LLM_APPROACH = "lgts"
@@ -63,9 +64,23 @@ class LoadedGraph:
             return self.spec
         if self.domain is None or self.domain.oracle_path is None:
             return None
-        from lgts.logic import parse_file
+        return parse_spec_file(self.domain.oracle_path)
 
-        return parse_file(self.domain.oracle_path)
+
+def parse_spec_file(path: str | os.PathLike[str]) -> Formula:
+    """:func:`lgts.logic.parse_file`, with a file that is not UTF-8 an error naming it.
+
+    Raises:
+        InputError: the file is not UTF-8 text (SpecSyntaxError: it does not parse).
+        FileNotFoundError: there is no such file.
+    """
+    from lgts.logic import parse_file
+
+    try:
+        return parse_file(path)
+    except UnicodeDecodeError as err:
+        raise InputError(f"{os.fspath(path)}: not a UTF-8 text file ({err.reason} at byte "
+                         f"{err.start})") from None
 
 
 def resolve_domain(arg: str | os.PathLike[str] | Domain | None,
@@ -116,10 +131,9 @@ def load_spec_graph(path: str | os.PathLike[str],
     """
     from lgts.automata import to_dfa
     from lgts.graphs.subgoal import SubgoalGraph
-    from lgts.logic import parse_file
 
     path = Path(path)
-    spec = parse_file(path)
+    spec = parse_spec_file(path)
     sibling = path.parent / "domain.toml"
     chosen = resolve_domain(domain, sibling if sibling.is_file() else None)
     start = chosen.start if chosen is not None else None

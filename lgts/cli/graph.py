@@ -96,10 +96,10 @@ def load_spec_graph(path: Path, domain_arg: str | None) -> tuple[SubgoalGraph, A
     :func:`lgts.loading.load_spec_graph`, with deep nesting turned into a clean error.
     """
     from lgts.cli._common import nesting_guard
+    from lgts.cli.dfa import load_spec
     from lgts.loading import load_spec_graph as _load
-    from lgts.logic import parse_file
 
-    spec = parse_file(path)
+    spec = load_spec(str(path))
     with nesting_guard(str(path), spec, step="build an oracle graph from"):
         loaded = _load(path, domain_arg)
     return loaded.graph, loaded.spec

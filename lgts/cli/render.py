@@ -6,6 +6,12 @@ import argparse
 import io
 from typing import Any
 
+#: The largest grid (``--size``; lgts.rl.validate.MAX_SIZE), tile (``--tile-size``) and
+#: image side in pixels (size times tile).
+MAX_SIZE = 64
+MAX_TILE = 64
+MAX_PIXELS = 4096
+
 
 def register(sub: Any) -> None:
     """Add the ``render`` sub-command to the ``lgts`` parser."""
@@ -19,10 +25,13 @@ def register(sub: Any) -> None:
         ),
     )
     p.add_argument("env_id", metavar="ENV_ID", help="a Gymnasium id, e.g. LgTS-DoorKey-v0")
-    p.add_argument("--size", type=int, default=None, metavar="N",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--size", type=int_option(1, MAX_SIZE), default=None, metavar="N",
                    help="grid size, walls included (the domain's default when left out)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed (default 0)")
-    p.add_argument("--tile-size", type=int, default=32, metavar="PX",
+    p.add_argument("--seed", type=seed_option(), default=0, metavar="S",
+                   help="reset seed (default 0)")
+    p.add_argument("--tile-size", type=int_option(1, MAX_TILE), default=32, metavar="PX",
                    help="pixels per cell (default 32)")
     p.add_argument("-o", "--output", required=True, metavar="FILE.png",
                    help="where to write the PNG ('-' for standard output)")
@@ -43,17 +52,29 @@ def _run(args: argparse.Namespace) -> int:
             raise UnknownNameError("environment", args.env_id, lgts.envs.ENV_IDS)
     if args.tile_size < 1:
         raise InputError(f"--tile-size must be positive, got {args.tile_size!r}")
+    side = (args.size or 10) * args.tile_size
+    if side > MAX_PIXELS:
+        raise InputError(f"--size {args.size or 10} with --tile-size {args.tile_size} draws "
+                         f"{side} px a side, more than {MAX_PIXELS}; use a smaller tile")
     kwargs: dict[str, Any] = {"render_mode": "rgb_array"}
     if args.size is not None:
         kwargs["size"] = args.size
     if args.env_id in lgts.envs.ENV_IDS or args.env_id.startswith("MiniGrid-"):
         kwargs["tile_size"] = args.tile_size
-    env = gymnasium.make(args.env_id, **kwargs)
     try:
-        env.reset(seed=args.seed)
-        image = env.render()
-    finally:
-        env.close()
+        env = gymnasium.make(args.env_id, **kwargs)
+        try:
+            env.reset(seed=args.seed)
+            image = env.render()
+        finally:
+            env.close()
+    except (gymnasium.error.Error, TypeError, ValueError) as err:
+        if isinstance(err, InputError):
+            raise
+        raise InputError(f"{args.env_id}: cannot render it: {type(err).__name__}: "
+                         f"{str(err).splitlines()[0] if str(err) else ''}") from None
+    if getattr(image, "ndim", 0) != 3:
+        raise InputError(f"{args.env_id}: its renderer gave no RGB image")
     data = encode_png(image)
     write_output(data, args.output)
     if args.output != "-":

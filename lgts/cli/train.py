@@ -69,9 +69,12 @@ def register(sub: Any) -> None:
                    default=None,
                    help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
                         "robust), q_init (zero, max or a number), ...")
-    p.add_argument("--budget", type=int, default=None, metavar="N",
+    from lgts.cli._common import int_option, seed_option
+
+    p.add_argument("--budget", type=int_option(0), default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed (0)")
+    p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
+                   help="the run's seed (0)")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
                    help="interactions the teacher asks for per step (1000); PPO spends "
                         "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
@@ -156,9 +159,9 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
                if value is None]
     if missing:
         raise InputError(f"{' and '.join(missing)} required (or --resume DIR)")
-    import lgts.envs
+    from lgts.rl.validate import check_env
 
-    lgts.envs.make(args.env).close()  # an unknown id fails here, with did-you-mean
+    check_env(args.env, {})  # not an LgTS domain: fails here, with did-you-mean
     graph, kind = load_graph(args.graph, args.domain)
     warn_graph(graph)
     approach = args.approach or kind
@@ -256,7 +259,7 @@ def parse_pairs(items: list[str] | None, flag: str) -> dict[str, Any]:
             raise InputError(f"{flag}: expected KEY=VALUE with KEY a Python name, got {item!r}")
         try:
             value = json.loads(text)
-        except json.JSONDecodeError:
+        except (ValueError, RecursionError):  # not JSON (or too deep, or a huge integer)
             value = text
         out[key] = value
     return out

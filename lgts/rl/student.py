@@ -59,6 +59,7 @@ from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import atomic_write
 from lgts.rl.features import GridCNN
+from lgts.rl.integrity import digest, read_checked, reading, unpickle
 
 #: PPO settings of the LgTS paper's appendix (learning rate, clip, GAE lambda, entropy,
 #: gamma) and ours (rollout length, batch size, epochs, value and gradient terms, and
@@ -132,7 +133,9 @@ def build_ppo(env: Any, *, seed: int, ppo_kwargs: Mapping[str, Any] | None = Non
     """
     settings = ppo_settings(ppo_kwargs)
     policy = settings.pop("policy")
-    return PPO(policy, env, seed=seed, device=device, verbose=0, **settings)
+    model = PPO(policy, env, seed=seed, device=device, verbose=0, **settings)
+    quiet_logger(model)  # no SB3-* folders in the temporary directory
+    return model
 
 
 class EdgePolicy:
@@ -239,7 +242,8 @@ class EdgeLearner:
         window: the last episodes, ``(success, return)``.
         totals: ``[episodes, successes]`` since the start.
         calls: the ``train`` calls made on it.
-        saved: ``(calls, model file, envs file)`` of its last checkpoint, if any.
+        saved: ``(calls, model file, envs file, model SHA-256, envs SHA-256)`` of its last
+            checkpoint, if any (the digests None for a checkpoint that recorded none).
     """
 
     edge: Edge
@@ -250,7 +254,7 @@ class EdgeLearner:
     window: deque[tuple[bool, float]]
     totals: list[int] = field(default_factory=lambda: [0, 0])
     calls: int = 0
-    saved: tuple[int, str, str] | None = None
+    saved: tuple[int, str, str, str | None, str | None] | None = None
 
     @property
     def envs(self) -> list[EdgeTaskEnv]:
@@ -417,13 +421,16 @@ class PPOStudent:
             if learner.saved is None or learner.saved[0] != learner.calls:
                 stem = f"{learner.index:02d}-v{learner.calls:06d}"
                 model_file, envs_file = f"{stem}.zip", f"{stem}.envs.pkl"
-                atomic_write(self.checkpoint_dir / model_file, _model_bytes(learner.model))
-                atomic_write(self.checkpoint_dir / envs_file,
-                             pickle.dumps(learner.venv, protocol=pickle.HIGHEST_PROTOCOL))
-                learner.saved = (learner.calls, model_file, envs_file)
+                model_bytes = _model_bytes(learner.model)
+                envs_bytes = pickle.dumps(learner.venv, protocol=pickle.HIGHEST_PROTOCOL)
+                atomic_write(self.checkpoint_dir / model_file, model_bytes)
+                atomic_write(self.checkpoint_dir / envs_file, envs_bytes)
+                learner.saved = (learner.calls, model_file, envs_file, digest(model_bytes),
+                                 digest(envs_bytes))
             edges.append({
                 "src": edge[0], "dst": edge[1], "seed": learner.seed, "calls": learner.calls,
                 "model": learner.saved[1], "envs": learner.saved[2],
+                "model_sha256": learner.saved[3], "envs_sha256": learner.saved[4],
                 "episodes": learner.totals[0], "successes": learner.totals[1],
                 "window": [[int(s), r] for s, r in learner.window],
             })
@@ -446,19 +453,27 @@ class PPOStudent:
         self.learned = {}
         for item in state["edges"]:
             edge = self._edge((item["src"], item["dst"]))
-            with open(self.checkpoint_dir / item["envs"], "rb") as fh:
-                venv = pickle.load(fh)
-            for env in venv.envs:
-                env.attach(self.learned, self.counter)
-            model = PPO.load(self.checkpoint_dir / item["model"], env=venv, device=self.device,
-                             force_reset=False)
-            self._log_to_tensorboard(model, edge)
+            envs_path = self.checkpoint_dir / str(item["envs"])
+            venv = unpickle(read_checked(envs_path, item.get("envs_sha256"), "environments"),
+                            envs_path, "environments")
+            with reading(envs_path, "environments"):
+                for env in venv.envs:
+                    env.attach(self.learned, self.counter)
+            model_path = self.checkpoint_dir / str(item["model"])
+            raw = read_checked(model_path, item.get("model_sha256"), "model")
+            with reading(model_path, "model"):
+                model = PPO.load(io.BytesIO(raw), env=venv, device=self.device,
+                                 force_reset=False)
+            quiet_logger(model)
+            self._log_to_tensorboard(model, edge)  # replaces the quiet one
             window: deque[tuple[bool, float]] = deque(
                 ((bool(s), float(r)) for s, r in item["window"]), maxlen=self.window)
             self.learners[edge] = EdgeLearner(
                 edge=edge, index=self._index[edge], seed=int(item["seed"]), model=model,
                 venv=venv, window=window, totals=[int(item["episodes"]), int(item["successes"])],
-                calls=int(item["calls"]), saved=(int(item["calls"]), item["model"], item["envs"]),
+                calls=int(item["calls"]), saved=(int(item["calls"]), item["model"], item["envs"],
+                                                 item.get("model_sha256"),
+                                                 item.get("envs_sha256")),
             )
         for src, dst in state["learned"]:
             self.mark_learned((src, dst))
@@ -490,7 +505,7 @@ class PPOStudent:
         seed = int(np.random.SeedSequence([self.seed, index]).generate_state(1)[0] % 2**31)
         venv = DummyVecEnv([self._env_factory(edge) for _ in range(self.n_envs)])
         model = build_ppo(venv, seed=seed, ppo_kwargs=self.ppo_kwargs, device=self.device)
-        self._log_to_tensorboard(model, edge)
+        self._log_to_tensorboard(model, edge)  # replaces build_ppo's quiet logger
         learner = EdgeLearner(edge=edge, index=index, seed=seed, model=model, venv=venv,
                               window=deque(maxlen=self.window))
         self.learners[edge] = learner
@@ -552,6 +567,18 @@ def set_global_rng_state(state: Mapping[str, Any]) -> None:
     version, internal, gauss = state["python"]
     words = np.frombuffer(base64.b64decode(internal), dtype="<u4")
     random.setstate((version, tuple(int(w) for w in words), gauss))
+
+
+def quiet_logger(model: PPO) -> None:
+    """Give ``model`` a logger that writes nowhere.
+
+    Without one, every ``learn`` call makes stable-baselines3 configure its default
+    logger, which creates an empty ``SB3-<date>`` folder in the temporary directory
+    (one per teacher step). The student reads nothing from that logger.
+    """
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
 
 
 def _b64(data: bytes) -> str:
