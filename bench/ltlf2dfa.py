@@ -43,7 +43,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # This file is named like the package it measures: keep its folder off the import path.
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != ROOT / "bench"]
 sys.path.insert(0, str(ROOT))
-CORPUS = ROOT.parent / "shared" / "corpus" / "ltlf-synthesis"
+CORPUS = ROOT / "tests" / "data" / "ltlf-synthesis"
 
 #: Figures measured before this benchmark existed (printed for reference only).
 ANCHORS = {

@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-CORPUS = ROOT.parent / "shared" / "corpus"
+#: The LTLf conformance corpus (``ltlf-synthesis``, MIT licence), copied into the repository.
+CORPUS = ROOT / "tests" / "data"
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -30,6 +31,6 @@ def root() -> Path:
 
 @pytest.fixture(scope="session")
 def corpus() -> Path:
-    if not CORPUS.is_dir():
-        pytest.skip(f"shared corpus not found at {CORPUS}")
+    if not (CORPUS / "ltlf-synthesis").is_dir():
+        pytest.skip(f"corpus not found at {CORPUS / 'ltlf-synthesis'}")
     return CORPUS

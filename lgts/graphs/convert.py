@@ -1,4 +1,4 @@
-"""Conversions between sub-goal graphs and automata, by the rules of DESIGN.md.
+"""Conversions between sub-goal graphs and automata, by the rules of docs/architecture.md.
 
 Automaton -> SubgoalGraph (the oracle graph):
 

@@ -151,7 +151,7 @@ class SubgoalGraph:
     ) -> SubgoalGraph:
         """The sub-goal graph of an automaton (the oracle graph).
 
-        The rules are in :mod:`lgts.graphs.convert` (and DESIGN.md): the dead states'
+        The rules are in :mod:`lgts.graphs.convert` (and docs/architecture.md): the dead states'
         incoming guards are the avoid condition, each prime implicant of a guard is a
         sub-goal labelled by its positive literals, shortcuts are dropped.
 

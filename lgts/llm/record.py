@@ -86,7 +86,7 @@ class LLMRecord:
         return [[to_string(state) for state in path] for path in self.paths]
 
     def graph(self, domain: Domain | str | os.PathLike[str] | None = None) -> SubgoalGraph:
-        """The sub-goal graph of the paths (union of paths; DESIGN.md).
+        """The sub-goal graph of the paths (union of paths; docs/architecture.md).
 
         Args:
             domain: gives the avoid condition and the goal node; by default the domain
