@@ -34,6 +34,7 @@ COMMANDS = (
     "train",
     "evaluate",
     "plot",
+    "run",
 )
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import io
 import shutil
 import subprocess
+from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
 from lgts.errors import BackendError
@@ -19,7 +20,7 @@ from lgts.logic.printer import to_string
 if TYPE_CHECKING:
     from lgts.graphs.subgoal import SubgoalGraph
 
-__all__ = ["layers", "to_dot", "to_png"]
+__all__ = ["layers", "side_by_side_png", "to_dot", "to_png"]
 
 
 def _quote(text: str) -> str:
@@ -97,47 +98,61 @@ def to_png(graph: SubgoalGraph, *, engine: str = "auto", dpi: int = 120) -> byte
     return _matplotlib_png(graph, dpi)
 
 
-def _matplotlib_png(graph: SubgoalGraph, dpi: int) -> bytes:
+def _figure_classes():
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
-        from matplotlib.patches import FancyArrowPatch
     except ImportError:
         raise BackendError(
             "drawing a PNG needs matplotlib or the Graphviz 'dot' binary; "
             "pip install 'lgts[plot]'"
         ) from None
+    return Figure, FigureCanvasAgg
+
+
+def _positions(graph: SubgoalGraph) -> tuple[dict[str, tuple[float, float]], int, int]:
+    """Each node's place (its layer left to right), the number of layers and of rows."""
     layer = layers(graph)
     columns: dict[int, list[str]] = {}
     for node in graph.topological_order():
         columns.setdefault(layer[node], []).append(node)
-    height = max(len(nodes) for nodes in columns.values())
     position = {}
     for col, nodes in columns.items():
         for row, node in enumerate(nodes):
             position[node] = (col * 3.0, (len(nodes) - 1) / 2 - row)
-    width = max(4.0, 2.6 * len(columns))
-    fig = Figure(figsize=(width, max(2.0, 1.2 * height + 0.8)))
-    FigureCanvasAgg(fig)
-    ax = fig.add_axes((0, 0, 1, 1))
-    ax.set_axis_off()
+    return position, len(columns), max(len(nodes) for nodes in columns.values())
+
+
+def _place_nodes(ax, graph: SubgoalGraph, position, node_colours=None) -> dict:
+    """Draw the node boxes of ``graph`` on ``ax``; return node -> text artist."""
+    node_colours = node_colours or {}
     boxes = {}
     for node, (x, y) in position.items():
-        style = "round,pad=0.3"
-        text = ax.text(
+        face = "#eef3fb" if node != graph.goal else "#e6f5e6"
+        boxes[node] = ax.text(
             x, y, to_string(graph.labels[node]), ha="center", va="center", fontsize=9,
             fontweight="bold" if node == graph.start else "normal",
-            bbox={"boxstyle": style, "facecolor": "#eef3fb" if node != graph.goal else "#e6f5e6",
+            bbox={"boxstyle": "round,pad=0.3", "facecolor": node_colours.get(node, face),
                   "edgecolor": "#2b4c7e", "linewidth": 2.0 if node == graph.goal else 1.0},
         )
-        boxes[node] = text
     xs = [x for x, _ in position.values()]
     ys = [y for _, y in position.values()]
     ax.set_xlim(min(xs) - 1.6, max(xs) + 1.6)
     ax.set_ylim(min(ys) - 0.9, max(ys) + 0.9)
-    # lay the boxes out once, then run each arrow from the right side of its source box
-    # to the left side of its target box (layers go left to right)
-    fig.canvas.draw()
+    ax.set_axis_off()
+    return boxes
+
+
+def _add_arrows(ax, graph: SubgoalGraph, position, boxes, edge_styles=None) -> None:
+    """Draw the edges of ``graph`` (after the canvas was drawn once, so boxes have sizes).
+
+    Each arrow runs from the right side of its source box to the left side of its
+    target box (layers go left to right); ``edge_styles`` maps an edge to its
+    ``(colour, linestyle, linewidth)``.
+    """
+    from matplotlib.patches import FancyArrowPatch
+
+    edge_styles = edge_styles or {}
     to_data = ax.transData.inverted()
     extent = {}
     for node, text in boxes.items():
@@ -145,15 +160,92 @@ def _matplotlib_png(graph: SubgoalGraph, dpi: int) -> bytes:
         (x0, _), (x1, _) = to_data.transform([(box.x0, box.y0), (box.x1, box.y1)])
         extent[node] = (x0, x1)
     for src, dst in graph.edges:
-        arrow = FancyArrowPatch(
+        colour, style, width = edge_styles.get((src, dst), ("#444444", "-", 1.0))
+        ax.add_patch(FancyArrowPatch(
             posA=(extent[src][1], position[src][1]), posB=(extent[dst][0], position[dst][1]),
-            arrowstyle="-|>", mutation_scale=12, color="#444444", linewidth=1.0,
-            connectionstyle="arc3,rad=0.05", shrinkA=1, shrinkB=1, zorder=4,
-        )
-        ax.add_patch(arrow)
+            arrowstyle="-|>", mutation_scale=12, color=colour, linewidth=width,
+            linestyle=style, connectionstyle="arc3,rad=0.05", shrinkA=1, shrinkB=1, zorder=4,
+        ))
     if not isinstance(graph.avoid, F.FalseF):
+        xs = [x for x, _ in position.values()]
+        ys = [y for _, y in position.values()]
         ax.text(min(xs) - 1.5, min(ys) - 0.75, f"avoid: {to_string(graph.avoid)}", fontsize=8,
                 color="#a03030", ha="left", va="bottom")
+
+
+def _matplotlib_png(graph: SubgoalGraph, dpi: int) -> bytes:
+    Figure, FigureCanvasAgg = _figure_classes()
+    position, width, height = _positions(graph)
+    fig = Figure(figsize=(max(4.0, 2.6 * width), max(2.0, 1.2 * height + 0.8)))
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0, 0, 1, 1))
+    boxes = _place_nodes(ax, graph, position)
+    fig.canvas.draw()
+    _add_arrows(ax, graph, position, boxes)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()
+
+
+#: The colour of a marked edge in :func:`side_by_side_png` (drawn dashed and thicker).
+MARKED = "#d62728"
+
+
+def side_by_side_png(
+    left: SubgoalGraph,
+    right: SubgoalGraph,
+    *,
+    titles: tuple[str, str] = ("LLM graph", "oracle graph"),
+    marked: tuple[Iterable[tuple[str, str]], Iterable[tuple[str, str]]] = ((), ()),
+    edge_colours: tuple[dict[tuple[str, str], str], dict[tuple[str, str], str]] = ({}, {}),
+    node_colours: tuple[dict[str, str], dict[str, str]] = ({}, {}),
+    legend: str | None = "edges only in one graph: red, dashed",
+    dpi: int = 120,
+) -> bytes:
+    """Two graphs drawn next to each other (matplotlib), with some edges marked.
+
+    Args:
+        left: the first graph (the LLM's).
+        right: the second graph (the oracle's).
+        titles: the two panels' titles.
+        marked: the edges of each graph to draw red and dashed (for example the edges
+            the other graph lacks: :attr:`lgts.analysis.Comparison.llm_only_edges`).
+        edge_colours: edges of each graph to draw dashed in a colour of their own (for
+            an edit path: deleted and inserted edges).
+        node_colours: a fill colour per node of each graph (for an edit path).
+        legend: a caption under the panels (None: none).
+        dpi: resolution.
+
+    Returns:
+        The PNG image.
+
+    Raises:
+        BackendError: matplotlib is not installed.
+    """
+    Figure, FigureCanvasAgg = _figure_classes()
+    graphs = (left, right)
+    placed = [_positions(g) for g in graphs]
+    widths = [max(4.0, 2.6 * w) for _, w, _ in placed]
+    height = max(max(2.0, 1.2 * h + 0.8) for _, _, h in placed) + 0.6
+    fig = Figure(figsize=(sum(widths), height))
+    FigureCanvasAgg(fig)
+    total = sum(widths)
+    axes, boxes, x = [], [], 0.0
+    for graph, (position, _, _), w, title, colours in zip(graphs, placed, widths, titles,
+                                                        node_colours):
+        ax = fig.add_axes((x / total, 0.08, w / total, 0.82))
+        x += w
+        boxes.append(_place_nodes(ax, graph, position, colours))
+        ax.set_title(title, fontsize=11)
+        axes.append(ax)
+    if legend:
+        fig.text(0.5, 0.02, legend, ha="center", va="bottom", fontsize=9, color="#555555")
+    fig.canvas.draw()
+    for ax, graph, (position, _, _), box, edges, colours in zip(axes, graphs, placed, boxes,
+                                                                 marked, edge_colours):
+        styles = {tuple(e): (MARKED, "--", 1.8) for e in edges}
+        styles.update({tuple(e): (c, "--", 1.8) for e, c in colours.items()})
+        _add_arrows(ax, graph, position, box, styles)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=dpi)
     return buffer.getvalue()
