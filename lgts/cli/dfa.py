@@ -42,7 +42,7 @@ def register(sub: Any) -> None:
     p.add_argument("spec", metavar="SPEC", help="an LTLf spec file (.ltlf)")
     add_backend_options(p)
     p.add_argument("--format", default="text", metavar="{" + ",".join(FORMAT_NAMES) + "}",
-                   help="output format (default text)")
+                   help="output format")
     p.add_argument("-o", "--output", metavar="FILE", default=None,
                    help="where to write (default: standard output)")
     p.set_defaults(func=_run)

@@ -25,7 +25,7 @@ def register(sub: Any) -> None:
     p.add_argument("-o", "--output", metavar="FILE", default=None,
                    help="the image (.png, .pdf or .svg; default DIR/curves.png)")
     p.add_argument("--metric", choices=_METRICS, default="success_rate",
-                   help="what to draw (default success_rate)")
+                   help="what to draw")
     p.add_argument("--title", default=None, help="the figure title")
     p.set_defaults(func=_run)
 

@@ -29,8 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--llm", choices=("openai", "replay"), required=True,
                    help="backend: an OpenAI-compatible endpoint, or recorded answers")
     p.add_argument("--base-url", default=DEFAULT_BASE_URL, metavar="URL",
-                   help=f"API root of the OpenAI-compatible server (default: {DEFAULT_BASE_URL},"
-                   " Ollama)")
+                   help="API root of the OpenAI-compatible server (Ollama, vLLM, ...)")
     p.add_argument("--model", default=None, metavar="NAME",
                    help="model name (required for openai; replay records the file's model)")
     p.add_argument("--api-key-env", default=None, metavar="VAR",
@@ -41,20 +40,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-n", type=int, default=None, metavar="N",
                    help="number of paths (default: the domain's n)")
     p.add_argument("--max-attempts", type=int, default=5, metavar="K",
-                   help="most answers to ask for, reprompts included (default: 5)")
+                   help="most answers to ask for, reprompts included")
     p.add_argument("--temperature", type=float, default=0.7,
-                   help="first attempt's temperature (default: 0.7)")
+                   help="first attempt's temperature")
     p.add_argument("--temperature-step", type=float, default=0.1,
-                   help="added to the temperature for each further attempt (default: 0.1)")
+                   help="added to the temperature for each further attempt")
     p.add_argument("--seed", type=int, default=0,
-                   help="first attempt's seed; attempt k sends seed + k (default: 0)")
+                   help="first attempt's seed; attempt k sends seed + k")
     p.add_argument("--timeout", type=float, default=120.0, metavar="SECONDS",
-                   help="timeout of one request (default: 120)")
+                   help="timeout of one request")
     p.add_argument("--retries", type=int, default=3,
-                   help="retries of a request on connection errors, 429 and 5xx (default: 3)")
+                   help="retries of a request on connection errors, 429 and 5xx")
     p.add_argument("--max-tokens", type=int, default=None, help="answer token limit")
     p.add_argument("-o", "--output", default="-", metavar="FILE",
-                   help="llm.json to write (default: standard output)")
+                   help="llm.json to write (-: standard output)")
     p.add_argument("-q", "--quiet", action="store_true", help="print no progress")
     p.set_defaults(func=_run)
 

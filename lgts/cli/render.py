@@ -21,9 +21,9 @@ def register(sub: Any) -> None:
     p.add_argument("env_id", metavar="ENV_ID", help="a Gymnasium id, e.g. LgTS-DoorKey-v0")
     p.add_argument("--size", type=int, default=None, metavar="N",
                    help="grid size, walls included (the domain's default when left out)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed (default 0)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed")
     p.add_argument("--tile-size", type=int, default=32, metavar="PX",
-                   help="pixels per cell (default 32)")
+                   help="pixels per cell")
     p.add_argument("-o", "--output", required=True, metavar="FILE.png",
                    help="where to write the PNG ('-' for standard output)")
     p.set_defaults(func=_run)

@@ -28,6 +28,7 @@ _RUN_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     from lgts.curriculum.config import DEFAULT_BUDGET
+    from lgts.rl.rundir import RunConfig as C  # the defaults the help shows
 
     p = sub.add_parser(
         "train",
@@ -55,28 +56,31 @@ def register(sub: Any) -> None:
                    help="recorded in the result (default: lgts for an llm.json, agts for "
                         "a spec)")
     p.add_argument("--teacher", metavar="NAME", default=None,
-                   help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
+                   help=f"epsilon-greedy (the paper's), ucb, thompson or progress (default: "
+                        f"{C.teacher})")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed (0)")
+    p.add_argument("--seed", type=int, default=None, metavar="S",
+                   help=f"the run's seed (default: {C.seed})")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions per teacher step (1000)")
+                   help=f"interactions per teacher step (default: {C.interactions_per_step})")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
-                   help="step limit of an edge episode (100)")
+                   help=f"step limit of an edge episode (default: {C.horizon})")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
-                   help="environment copies per edge (8)")
+                   help=f"environment copies per edge (default: {C.n_envs})")
     p.add_argument("--window", type=int, default=None, metavar="N",
-                   help="episodes of an edge's success-rate estimate (100)")
+                   help=f"episodes of an edge's success-rate estimate (default: {C.window})")
     p.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
                    help="PPO overrides, e.g. n_epochs=10 learning_rate=3e-4")
     p.add_argument("--eval-episodes", type=int, default=None, metavar="K",
-                   help="episodes of the final chained evaluation (100; 0: none)")
+                   help=f"episodes of the final chained evaluation (default: {C.eval_episodes}; "
+                        "0: none)")
     p.add_argument("--deterministic", action="store_true", default=None,
                    help="evaluate with the policies' most likely actions")
     p.add_argument("--checkpoint-every", type=int, default=None, metavar="N",
-                   help="teacher steps between checkpoints (10)")
+                   help=f"teacher steps between checkpoints (default: {C.checkpoint_every})")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default 1)")
     p.add_argument("--out", metavar="DIR", default=None,

@@ -198,7 +198,12 @@ class MainJob:
             if not Path(replay).is_file():
                 raise FileNotFoundError(2, "no such file", str(replay))
             replay = str(Path(replay).resolve())
-        job.config = replace(config, env=env, domain=domain, replay=replay)
+        base_url = config.base_url
+        if config.llm == "openai" and not base_url:
+            from lgts.llm.openai_compat import DEFAULT_BASE_URL
+
+            base_url = DEFAULT_BASE_URL
+        job.config = replace(config, env=env, domain=domain, replay=replay, base_url=base_url)
         directory.mkdir(parents=True, exist_ok=True)
         write_json(directory / JOB_FILE, {"format": JOB_FORMAT, "config": job.config.to_dict()})
         return job
@@ -252,10 +257,8 @@ class MainJob:
             backend = make_backend("replay", path=c.replay)
         else:
             self.say(f"[1/6] LLM paths: asking {c.model} at {c.base_url}")
-            options: dict[str, Any] = {"model": c.model, "api_key_env": c.api_key_env}
-            if c.base_url:
-                options["base_url"] = c.base_url
-            backend = make_backend("openai", **options)
+            backend = make_backend("openai", model=c.model, base_url=c.base_url,
+                                   api_key_env=c.api_key_env)
 
         def attempt(k: int, data: dict[str, Any]) -> None:
             self.say(f"      attempt {k}: {len(data['paths'])} new valid paths, "
@@ -298,8 +301,8 @@ class MainJob:
 
     def train(self, *, bar: bool = False) -> None:
         """Stage 4: LgTS training and the chained evaluation in ``run/``."""
-        from lgts.rl.rundir import RESULT_FILE, RUN_FILE, RunConfig
         from lgts.rl.run import TrainingRun
+        from lgts.rl.rundir import RESULT_FILE, RUN_FILE, RunConfig
 
         c = self.config
         folder = self.directory / RUN_DIR
@@ -401,7 +404,7 @@ class MainJob:
             out.append(f"  - {text}: {shown}")
         out += ["", "![the LLM graph and the oracle graph](graphs.png)", "",
                 "Edges only one graph has are red and dashed.", ""]
-        out += ["## Training", "", f"Run directory: [`run/`](run/) "
+        out += ["## Training", "", "Run directory: [`run/`](run/) "
                 "(`lgts train --resume`, `lgts evaluate` and `lgts plot` read it).", ""]
         reached = "yes" if result["converged"] else "no"
         out += [f"- goal reached: {reached}",
