@@ -59,13 +59,17 @@ def register(sub: Any) -> None:
                    help=f"epsilon-greedy (the paper's), ucb, thompson or progress (default: "
                         f"{C.teacher})")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
-                   default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
+                   default=None,
+                   help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
+                        "robust), q_init (zero, max or a number), ...")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
     p.add_argument("--seed", type=int, default=None, metavar="S",
                    help=f"the run's seed (default: {C.seed})")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help=f"interactions per teacher step (default: {C.interactions_per_step})")
+                   help=f"interactions the teacher asks for per step (default: "
+                        f"{C.interactions_per_step}); PPO spends whole rollouts of "
+                        "n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
                    help=f"step limit of an edge episode (default: {C.horizon})")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
