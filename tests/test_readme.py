@@ -74,3 +74,34 @@ def test_console_examples_print_what_they_say(command, expected):
 
 def test_there_are_console_examples():
     assert len(SESSIONS) >= 3
+
+
+def _command_lines(*names: str) -> list[str]:
+    """Every ``lgts NAME ...`` command the README shows (continuations joined, comments cut)."""
+    text = README.replace("\\\n", " ")
+    found = []
+    for line in text.splitlines():
+        line = line.strip().removeprefix("$ ")
+        words = line.split("#")[0].split()
+        if len(words) > 1 and words[0] == "lgts" and words[1] in names:
+            found.append(" ".join(words))
+    return found
+
+
+RUN_COMMANDS = _command_lines("run", "propose")
+
+
+@pytest.mark.parametrize("command", RUN_COMMANDS, ids=RUN_COMMANDS)
+def test_run_and_propose_commands_parse(command):
+    """The commands that need a model or minutes of training: their flags exist."""
+    import shlex
+
+    from lgts.cli import build_parser
+
+    args = build_parser().parse_args(shlex.split(command)[1:])
+    assert args.command in ("run", "propose")
+
+
+def test_the_main_job_is_shown():
+    assert "lgts run doorkey" in RUN_COMMANDS
+    assert any("--llm openai" in c for c in RUN_COMMANDS)
