@@ -39,26 +39,52 @@ COMMANDS = (
 
 
 class DefaultsFormatter(argparse.HelpFormatter):
-    """Help that ends each option's text with its default, read from the parser.
+    """Help that ends each option's text with its default, read from the code.
 
-    An option whose default is None or False (a flag, or a setting resolved later, such
-    as one ``--resume`` takes from the run) and one whose help already says what its
-    default is are left as written.
+    The default is the parser's (``%(default)s``); for an option whose parser default is
+    None because the value is settled later (``lgts train`` leaves every run setting
+    None so that ``--resume`` can tell which were given), it is the default of the field
+    of the same name of the settings class the sub-command names in ``defaults_from``
+    (``"module:Class"``, imported only when help is printed). Flags, options without a
+    default and options whose help already says what the default is are left as written.
     """
+
+    settings: str | None = None
 
     def _get_help_string(self, action: argparse.Action) -> str | None:
         text = action.help or ""
-        default = action.default
         if ("%(default)" in text or "default" in text.lower() or not action.option_strings
-                or default is None or default is False or default is argparse.SUPPRESS):
+                or action.default is False or action.default is argparse.SUPPRESS):
             return action.help
-        return f"{text} (default: %(default)s)"
+        if action.default is not None:
+            return f"{text} (default: %(default)s)"
+        value = self._settings_default(action.dest)
+        if value is None:
+            return action.help
+        return f"{text} (default: {value})".replace("%", "%%")
+
+    def _settings_default(self, name: str) -> object:
+        if not self.settings:
+            return None
+        import dataclasses
+
+        module, _, cls = self.settings.partition(":")
+        for item in dataclasses.fields(getattr(importlib.import_module(module), cls)):
+            if item.name == name and item.default is not dataclasses.MISSING:
+                return item.default
+        return None
 
 
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args: object, **kwargs: object) -> None:
         kwargs.setdefault("formatter_class", DefaultsFormatter)
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        formatter = super()._get_formatter()
+        if isinstance(formatter, DefaultsFormatter):
+            formatter.settings = getattr(self, "defaults_from", None)
+        return formatter
 
     def error(self, message: str) -> None:  # argparse exits 2 as well; keep its format
         self.print_usage(sys.stderr)

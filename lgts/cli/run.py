@@ -24,7 +24,6 @@ _JOB_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``run`` sub-command."""
     from lgts.cli.propose import DEFAULT_BASE_URL
-    from lgts.rl.pipeline import JobConfig as C  # the defaults the help shows
 
     p = sub.add_parser(
         "run",
@@ -40,10 +39,11 @@ def register(sub: Any) -> None:
                "non-empty folder without --resume, too), 130 interrupted (continue with "
                "--resume DIR).",
     )
+    p.defaults_from = "lgts.rl.pipeline:JobConfig"  # --help shows the job's defaults
     p.add_argument("domain", metavar="DOMAIN", nargs="?", default=None,
                    help="a shipped domain name (doorkey) or a domain.toml or its folder")
     p.add_argument("--llm", choices=("replay", "openai"), default=None,
-                   help=f"where the paths come from (default: {C.llm})")
+                   help="where the paths come from")
     p.add_argument("--replay", metavar="FILE", default=None,
                    help="the llm.json to replay (default: the domain's own llm.json)")
     p.add_argument("--base-url", metavar="URL", default=None,
@@ -58,13 +58,13 @@ def register(sub: Any) -> None:
     p.add_argument("--env-kwargs", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None, help="environment keywords, e.g. size=7")
     p.add_argument("--budget", type=int, default=None, metavar="N",
-                   help=f"training interactions at most (default: {C.budget:,})")
+                   help="training interactions at most")
     p.add_argument("--seed", type=int, default=None, metavar="S",
-                   help=f"seed of the training and of the first LLM attempt (default: {C.seed})")
+                   help="seed of the training and of the first LLM attempt")
     p.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
                    help="PPO overrides, e.g. n_epochs=10")
     p.add_argument("--eval-episodes", type=int, default=None, metavar="K",
-                   help=f"episodes of the chained evaluation (default: {C.eval_episodes})")
+                   help="episodes of the chained evaluation")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default: lgts train's)")
     p.add_argument("--ged-timeout", type=float, default=None, metavar="S",

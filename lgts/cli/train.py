@@ -28,7 +28,6 @@ _RUN_FLAGS = {
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     from lgts.curriculum.config import DEFAULT_BUDGET
-    from lgts.rl.rundir import RunConfig as C  # the defaults the help shows
 
     p = sub.add_parser(
         "train",
@@ -42,6 +41,7 @@ def register(sub: Any) -> None:
                "left), 2 bad input (a non-empty run directory without --resume, too), "
                "130 interrupted (continue with --resume DIR).",
     )
+    p.defaults_from = "lgts.rl.rundir:RunConfig"  # --help shows the settings' defaults
     p.add_argument("--env", metavar="ENV_ID", default=None,
                    help="the environment, e.g. LgTS-DoorKey-v0")
     p.add_argument("--env-kwargs", metavar="KEY=VALUE", nargs="+", action="extend",
@@ -56,35 +56,31 @@ def register(sub: Any) -> None:
                    help="recorded in the result (default: lgts for an llm.json, agts for "
                         "a spec)")
     p.add_argument("--teacher", metavar="NAME", default=None,
-                   help=f"epsilon-greedy (the paper's), ucb, thompson or progress (default: "
-                        f"{C.teacher})")
+                   help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None,
                    help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
                         "robust), q_init (zero, max or a number), ...")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
-    p.add_argument("--seed", type=int, default=None, metavar="S",
-                   help=f"the run's seed (default: {C.seed})")
+    p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help=f"interactions the teacher asks for per step (default: "
-                        f"{C.interactions_per_step}); PPO spends whole rollouts of "
-                        "n_steps x n_envs (1024) plus the chained steps")
+                   help="interactions the teacher asks for per step; PPO spends "
+                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
-                   help=f"step limit of an edge episode (default: {C.horizon})")
+                   help="step limit of an edge episode")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
-                   help=f"environment copies per edge (default: {C.n_envs})")
+                   help="environment copies per edge")
     p.add_argument("--window", type=int, default=None, metavar="N",
-                   help=f"episodes of an edge's success-rate estimate (default: {C.window})")
+                   help="episodes of an edge's success-rate estimate")
     p.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
                    help="PPO overrides, e.g. n_epochs=10 learning_rate=3e-4")
     p.add_argument("--eval-episodes", type=int, default=None, metavar="K",
-                   help=f"episodes of the final chained evaluation (default: {C.eval_episodes}; "
-                        "0: none)")
+                   help="episodes of the final chained evaluation (0: none)")
     p.add_argument("--deterministic", action="store_true", default=None,
                    help="evaluate with the policies' most likely actions")
     p.add_argument("--checkpoint-every", type=int, default=None, metavar="N",
-                   help=f"teacher steps between checkpoints (default: {C.checkpoint_every})")
+                   help="teacher steps between checkpoints")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default 1)")
     p.add_argument("--out", metavar="DIR", default=None,
@@ -210,6 +206,9 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
     k = run.config.eval_episodes
     if data["converged"] and k:
         lines.append(f"success rate (chained, {k} episodes): {data['success_rate']:.3f}")
+        if data.get("spec_success_rate") is not None:
+            lines.append(f"spec success rate (oracle accepts the trace): "
+                         f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
 from pathlib import Path
 
@@ -173,17 +174,51 @@ def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentP
     raise AssertionError("no sub-commands")
 
 
+def _settings_defaults(parser: argparse.ArgumentParser) -> dict[str, object]:
+    import dataclasses
+    import importlib
+
+    spec = getattr(parser, "defaults_from", None)
+    if spec is None:
+        return {}
+    module, _, name = spec.partition(":")
+    cls = getattr(importlib.import_module(module), name)
+    return {f.name: f.default for f in dataclasses.fields(cls)
+            if f.default is not dataclasses.MISSING}
+
+
 @pytest.mark.parametrize("name", lgts_cli.COMMANDS)
 def test_help_lists_every_default(name):
-    """Every option with a default shows it, from the parser (DefaultsFormatter)."""
+    """Every option with a default shows it, from the parser or the settings class."""
     parser = _subparsers(lgts_cli.build_parser())[name]
     text = " ".join(parser.format_help().split())
+    settings = _settings_defaults(parser)
     for action in parser._actions:
         default = action.default
+        if default is None:
+            default = settings.get(action.dest)
         if (not action.option_strings or default in (None, False, argparse.SUPPRESS)
                 or "default" in (action.help or "")):
             continue
         assert f"(default: {default})" in text, (name, action.dest)
+
+
+def test_train_help_shows_the_run_settings_defaults():
+    from lgts.rl.rundir import RunConfig
+
+    parser = _subparsers(lgts_cli.build_parser())["train"]
+    text = " ".join(parser.format_help().split())
+    assert f"copies per edge (default: {RunConfig.n_envs})" in text
+    assert f"(default: {RunConfig.interactions_per_step})" in text
+
+
+def test_building_the_parser_loads_no_heavy_module():
+    code = ("import sys; from lgts.cli import build_parser; build_parser(); "
+            "print(sorted(m for m in ('torch', 'stable_baselines3', 'gymnasium', 'numpy') "
+            "if m in sys.modules))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    assert done.stdout.strip() == "[]"
 
 
 def test_version(capsys):
