@@ -58,7 +58,7 @@ def env_for_domain(domain: str) -> str:
     """The registered environment id of a domain name (``doorkey`` -> ``LgTS-DoorKey-v0``).
 
     Raises:
-        UnknownNameError: no environment is registered for the domain.
+        InputError: no environment is registered for the domain.
 
     Examples:
         >>> env_for_domain("doorkey")
@@ -68,8 +68,9 @@ def env_for_domain(domain: str) -> str:
 
     by_domain = {name: env_id for env_id, (_, name) in DOMAINS.items()}
     if domain not in by_domain:
-        raise UnknownNameError("domain with an environment (pass --env for another)", domain,
-                               sorted(by_domain))
+        known = ", ".join(f"{env_id} ({name})" for name, env_id in by_domain.items())
+        raise InputError(f"no environment is registered for domain {domain!r}; pass --env "
+                         f"ENV_ID (registered: {known})")
     return by_domain[domain]
 
 
