@@ -1,4 +1,4 @@
-"""The main job's settings and its folder, without training (``lgts run`` is tested in tests/cli)."""
+"""The main job's settings and folder, without training (`lgts run` is tested in tests/cli)."""
 
 from __future__ import annotations
 
