@@ -116,8 +116,26 @@ def _run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"lgts run: continue the job with: lgts run --resume {directory}", file=sys.stderr)
         raise
+    print(summary(result, job.config.eval_episodes))
     print(f"report: {directory / 'report.md'}")
     return 0 if result.get("converged") else 1
+
+
+def summary(result: dict[str, Any], episodes: int) -> str:
+    """Two lines: whether the goal was reached (the chain), the interactions and success.
+
+    Examples:
+        >>> print(summary({"converged": False, "interactions": 2048}, 100))
+        goal not reached
+        interactions: 2,048
+    """
+    if not result.get("converged"):
+        return f"goal not reached\ninteractions: {result.get('interactions', 0):,}"
+    chain = " -> ".join(result.get("chain") or [])
+    text = f"goal reached: {chain}\ninteractions: {result['interactions']:,}"
+    if result.get("success_rate") is not None and episodes:
+        text += f"; chained success rate ({episodes} episodes): {result['success_rate']:.3f}"
+    return text
 
 
 def _slug(domain: str) -> str:

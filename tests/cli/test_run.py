@@ -86,7 +86,7 @@ def test_resume_of_a_finished_training_writes_its_result(job, tmp_path, capsys):
     assert (out / "report.md").is_file()
 
 
-def test_report_of_a_converged_run(job, tmp_path):
+def test_report_of_a_converged_run(job, tmp_path, capsys):
     import shutil
 
     out = tmp_path / "copy"
@@ -96,6 +96,7 @@ def test_report_of_a_converged_run(job, tmp_path):
     write_json(out / "run" / "result.json", {**result, "converged": True, "chain": chain,
                                              "success_rate": 0.9, "spec_success_rate": 0.85})
     assert main("run", "--resume", out) == 0
+    assert "chained success rate (2 episodes): 0.900" in capsys.readouterr().out
     report = (out / "report.md").read_text()
     assert "- goal reached: yes" in report
     assert f"- chain: {' -> '.join(chain)}" in report
