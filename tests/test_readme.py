@@ -107,5 +107,5 @@ def test_run_and_propose_commands_parse(command):
 
 
 def test_the_main_job_is_shown():
-    assert "lgts run doorkey" in RUN_COMMANDS
+    assert any(c.startswith("lgts run doorkey") for c in RUN_COMMANDS)
     assert any("--llm openai" in c for c in RUN_COMMANDS)

@@ -254,7 +254,7 @@ class MainJob:
             self.say(f"[1/6] LLM paths: {path} (already there)")
             return
         if c.llm == "replay":
-            self.say(f"[1/6] LLM paths: replaying {c.replay}")
+            self.say(f"[1/6] LLM paths: replaying {_shown(c.replay)}")
             backend = make_backend("replay", path=c.replay)
         else:
             self.say(f"[1/6] LLM paths: asking {c.model} at {c.base_url}")
@@ -366,12 +366,12 @@ class MainJob:
         record = load_llm_json(self.directory / LLM_FILE, domain=self.domain)
         stats_path = self.directory / RUN_DIR / STATS_FILE
         stats = read_json(stats_path) if stats_path.is_file() else {}
-        source = (f"replay of `{c.replay}`" if c.llm == "replay"
+        source = (f"replay of `{_shown(c.replay)}`" if c.llm == "replay"
                   else f"model `{c.model}` at `{c.base_url}`")
         out = [f"# lgts run {self.domain.name}", ""]
         out += [f"LgTS on `{c.env}` {_kwargs(c.env_kwargs)}with the sub-goal graph of the "
                 f"LLM's paths ({source}), compared with the oracle spec "
-                f"`{self.domain.oracle_path}`; seed {c.seed}, budget {c.budget:,} "
+                f"`{_shown(self.domain.oracle_path)}`; seed {c.seed}, budget {c.budget:,} "
                 "interactions. Settings: [`job.json`](job.json).", ""]
         out += ["## LLM paths", "", f"[`llm.json`](llm.json): {len(record.paths)} paths after "
                 f"{len(record.attempts) or 1} attempt(s); model `{record.model or '-'}`; "
@@ -483,6 +483,14 @@ def _domain_llm_json(domain: Any) -> str:
         raise InputError(f"domain {domain.name!r} ships no llm.json to replay; pass "
                          "--replay FILE or --llm openai")
     return str(folder / LLM_FILE)
+
+
+def _shown(path: Any) -> str:
+    """``path`` relative to the working directory when it lies below it."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def _kwargs(kwargs: Mapping[str, Any]) -> str:
