@@ -49,3 +49,22 @@ def test_missing_dot_binary_is_a_backend_error(graph, monkeypatch):
 def test_unknown_engine(graph):
     with pytest.raises(ValueError, match="engine must be"):
         to_png(graph, engine="svg")
+
+
+def test_side_by_side_marks_edges(graph):
+    import io
+
+    from matplotlib.image import imread
+
+    from lgts.graphs.draw import side_by_side_png
+
+    other = SubgoalGraph.from_paths([["s", "a", "g"]])
+    plain = side_by_side_png(graph, other, legend=None)
+    marked = side_by_side_png(graph, other, marked=([("s", "b"), ("b", "g")], []),
+                              node_colours=({"b": "#f4b6b6"}, {}), legend=None)
+    assert plain.startswith(PNG_MAGIC) and marked.startswith(PNG_MAGIC)
+    before, after = (imread(io.BytesIO(data)) for data in (plain, marked))
+    assert before.shape == after.shape
+    red = (after[..., 0] > 0.7) & (after[..., 1] < 0.35) & (after[..., 2] < 0.35)
+    assert red.sum() > 50  # the marked edges are drawn red
+    assert not ((before[..., 0] > 0.7) & (before[..., 1] < 0.35) & (before[..., 2] < 0.35)).any()
