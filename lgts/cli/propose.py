@@ -37,8 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--llm", choices=("openai", "replay"), required=True,
                    help="backend: an OpenAI-compatible endpoint, or recorded answers")
     p.add_argument("--base-url", default=DEFAULT_BASE_URL, metavar="URL",
-                   help=f"API root of the OpenAI-compatible server (default: {DEFAULT_BASE_URL},"
-                   " Ollama)")
+                   help="API root of the OpenAI-compatible server (Ollama, vLLM, ...)")
     p.add_argument("--model", default=None, metavar="NAME",
                    help="model name (required for openai; replay records the file's model)")
     p.add_argument("--api-key-env", default=None, metavar="VAR",
@@ -49,24 +48,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-n", type=int_option(1, MAX_PATHS), default=None, metavar="N",
                    help=f"number of paths, 1 to {MAX_PATHS} (default: the domain's n)")
     p.add_argument("--max-attempts", type=int_option(1, MAX_ATTEMPTS), default=5, metavar="K",
-                   help=f"most answers to ask for, reprompts included, 1 to {MAX_ATTEMPTS} "
-                        "(default: 5)")
+                   help=f"most answers to ask for, reprompts included, 1 to {MAX_ATTEMPTS}")
     p.add_argument("--temperature", type=float_option(0, MAX_TEMPERATURE), default=0.7,
-                   help=f"first attempt's temperature, 0 to {MAX_TEMPERATURE:g} (default: 0.7)")
+                   help=f"first attempt's temperature, 0 to {MAX_TEMPERATURE:g}")
     p.add_argument("--temperature-step", type=float_option(0, MAX_TEMPERATURE), default=0.1,
-                   help="added to the temperature for each further attempt (default: 0.1)")
+                   help="added to the temperature for each further attempt")
     p.add_argument("--seed", type=seed_option(), default=0,
-                   help="first attempt's seed; attempt k sends seed + k (default: 0)")
+                   help="first attempt's seed; attempt k sends seed + k")
     p.add_argument("--timeout", type=timeout_option(), default=120.0, metavar="SECONDS",
-                   help="deadline of one request, connecting and the whole answer included "
-                        "(default: 120)")
+                   help="deadline of one request, connecting and the whole answer included")
     p.add_argument("--retries", type=int_option(0, MAX_RETRIES), default=3,
                    help="retries of a request on connection errors, 429 and 5xx, 0 to "
-                        f"{MAX_RETRIES} (default: 3)")
+                        f"{MAX_RETRIES}")
     p.add_argument("--max-tokens", type=int_option(1, MAX_TOKENS), default=None,
                    help=f"answer token limit, 1 to {MAX_TOKENS:,}")
     p.add_argument("-o", "--output", default="-", metavar="FILE",
-                   help="llm.json to write (default: standard output)")
+                   help="llm.json to write (-: standard output)")
     p.add_argument("-q", "--quiet", action="store_true", help="print no progress")
     p.set_defaults(func=_run)
 

@@ -46,6 +46,7 @@ def register(sub: Any) -> None:
                "left), 2 bad input (a non-empty run directory without --resume, too), "
                "130 interrupted (continue with --resume DIR).",
     )
+    p.defaults_from = "lgts.rl.rundir:RunConfig"  # --help shows the settings' defaults
     p.add_argument("--env", metavar="ENV_ID", default=None,
                    help="the environment, e.g. LgTS-DoorKey-v0")
     p.add_argument("--env-kwargs", metavar="KEY=VALUE", nargs="+", action="extend",
@@ -74,24 +75,24 @@ def register(sub: Any) -> None:
     p.add_argument("--budget", type=int_option(0), default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
     p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
-                   help="the run's seed (0)")
+                   help="the run's seed")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions the teacher asks for per step (1000); PPO spends "
+                   help="interactions the teacher asks for per step; PPO spends "
                         "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
-                   help="step limit of an edge episode (100)")
+                   help="step limit of an edge episode")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
-                   help="environment copies per edge (8)")
+                   help="environment copies per edge")
     p.add_argument("--window", type=int, default=None, metavar="N",
-                   help="episodes of an edge's success-rate estimate (100)")
+                   help="episodes of an edge's success-rate estimate")
     p.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
                    help="PPO overrides, e.g. n_epochs=10 learning_rate=3e-4")
     p.add_argument("--eval-episodes", type=int, default=None, metavar="K",
-                   help="episodes of the final chained evaluation (100; 0: none)")
+                   help="episodes of the final chained evaluation (0: none)")
     p.add_argument("--deterministic", action="store_true", default=None,
                    help="evaluate with the policies' most likely actions")
     p.add_argument("--checkpoint-every", type=int, default=None, metavar="N",
-                   help="teacher steps between checkpoints (10)")
+                   help="teacher steps between checkpoints")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default 1)")
     p.add_argument("--full-horizon", type=int, default=None, metavar="T",
