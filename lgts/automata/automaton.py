@@ -390,11 +390,23 @@ _OPS = {
 def equivalent(a: Automaton, b: Automaton) -> tuple[bool, Trace | None]:
     """Whether two automata accept the same non-empty traces.
 
+    The product is explored breadth-first on the fly and the search stops at the first
+    pair of states that tells the languages apart; see :func:`_shortest_difference` for
+    what makes each step cheap.
+
     Returns:
         ``(True, None)``, or ``(False, trace)`` with a shortest trace that exactly one
         of them accepts.
+
+    Examples:
+        >>> from lgts import parse, to_dfa
+        >>> equivalent(to_dfa(parse("G !lava & F goal")), to_dfa(parse("!F lava & F goal")))
+        (True, None)
+        >>> same, trace = equivalent(to_dfa(parse("F goal")), to_dfa(parse("G !lava & F goal")))
+        >>> same, [sorted(letter) for letter in trace]
+        (False, [['goal', 'lava']])
     """
-    trace = a.product(b, "xor").shortest_accepted()
+    trace = _shortest_difference(a, b, "xor")
     return trace is None, trace
 
 
@@ -404,5 +416,178 @@ def includes(a: Automaton, b: Automaton) -> tuple[bool, Trace | None]:
     Returns:
         ``(True, None)``, or ``(False, trace)`` with a shortest trace in ``L(a) - L(b)``.
     """
-    trace = a.product(b, "diff").shortest_accepted()
+    trace = _shortest_difference(a, b, "diff")
     return trace is None, trace
+
+
+def _shortest_difference(a: Automaton, b: Automaton, op: str) -> Trace | None:
+    """The trace that ``a.product(b, op).shortest_accepted()`` returns, without the product.
+
+    The same breadth-first search over pairs of states, in the same order (each row in
+    the order of ``a``'s guards, then ``b``'s), so the same trace comes out; but only
+    the pairs it visits are built, it stops at the first accepting pair, and it skips
+    the pairs from which no accepting pair is reachable (a rejecting sink of ``a``, or,
+    for ``diff``, an accepting sink of ``b``). The successors of a pair come from
+    :func:`_row_pairs`, which never intersects two guards it can match by identity and
+    only tests the rest by halves, and guards are intersected for the letters of the
+    returned trace alone. Two minimal automata of one language have the same guards
+    state for state (guards are canonical BDDs of one manager), so checking them costs
+    about one dictionary look-up per transition.
+    """
+    accept = _OPS[op]
+    a_accepting, b_accepting = a.accepting, b.accepting
+    dead = _dead_pairs(a, b, op)
+    a_out, b_out = a.out, b.out
+    false = manager().false
+    b_index: dict[int, dict[Function, int]] = {}
+    start = (a.initial, b.initial)
+    #: pair -> (the pair it was reached from, None for the start's row; i; j)
+    parent: dict[tuple[int, int], tuple[tuple[int, int] | None, int, int]] = {}
+    queue: deque[tuple[int, int]] = deque([start])
+    first = True
+    with paused_gc():
+        while queue:
+            pair = queue.popleft()
+            p, q = pair
+            p_row, q_row = a_out[p], b_out[q]
+            index = b_index.get(q)
+            if index is None:
+                index = b_index[q] = {g: j for j, (_, g) in enumerate(q_row) if g != false}
+            source = None if first else pair
+            first = False
+            for i, j in _row_pairs(p_row, q_row, index, false):
+                key = (p_row[i][0], q_row[j][0])
+                if key in parent or dead(key):
+                    continue
+                parent[key] = (source, i, j)
+                if accept(key[0] in a_accepting, key[1] in b_accepting):
+                    return _trace(parent, key, a_out, b_out, start)
+                queue.append(key)
+    return None
+
+
+def _dead_pairs(a: Automaton, b: Automaton, op: str):
+    """A test for pairs of states that no accepting pair of the product is reachable from.
+
+    Only sinks are looked at (a state whose one transition loops on itself): in a
+    minimal automaton every state that can never accept, or never reject, is one.
+    """
+    a_sinks, b_sinks = _sinks(a), _sinks(b)
+    if op == "diff":  # a must still accept and b still reject
+        a_dead = {q for q, accepting in a_sinks.items() if not accepting}
+        b_dead = {q for q, accepting in b_sinks.items() if accepting}
+        return lambda key: key[0] in a_dead or key[1] in b_dead
+    # xor: two sinks that agree stay agreeing
+    return lambda key: a_sinks.get(key[0], "a") == b_sinks.get(key[1], "b")
+
+
+def _sinks(automaton: Automaton) -> dict[int, bool]:
+    """The states whose only transition is a loop, each with whether it accepts."""
+    return {
+        q: q in automaton.accepting
+        for q, row in enumerate(automaton.out) if len(row) == 1 and row[0][0] == q
+    }
+
+
+def _trace(parent, key, a_out, b_out, start) -> Trace:
+    """The letters of the path that ``parent`` records from the start to ``key``."""
+    mgr = manager()
+    trace: Trace = []
+    node: tuple[int, int] | None = key
+    while node is not None:
+        source, i, j = parent[node]
+        p, q = start if source is None else source
+        trace.append(mgr.pick_letter(a_out[p][i][1] & b_out[q][j][1]))
+        node = source
+    return trace[::-1]
+
+
+def _row_pairs(
+    p_row: Sequence[tuple[int, Function]],
+    q_row: Sequence[tuple[int, Function]],
+    q_index: dict[Function, int],
+    false: Function,
+) -> list[tuple[int, int]]:
+    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` intersect, sorted.
+
+    Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
+    of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
+    their positions) meets that one alone. The guards left over on both sides cover the
+    same letters; :func:`_split_pairs` pairs them.
+    """
+    if len(p_row) == 1:
+        return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
+    if len(q_row) == 1:
+        return [(i, 0) for i, (_, g) in enumerate(p_row) if g != false]
+    pairs: list[tuple[int, int]] = []
+    rest: list[tuple[int, Function]] = []
+    matched: set[int] = set()
+    for i, (_, g) in enumerate(p_row):
+        j = q_index.get(g)
+        if j is None:
+            if g != false:
+                rest.append((i, g))
+        else:
+            pairs.append((i, j))
+            matched.add(j)
+    if rest:
+        others = [(j, g) for j, (_, g) in enumerate(q_row)
+                  if j not in matched and g != false]
+        _split_pairs(rest, others, pairs, false)
+        pairs.sort()
+    return pairs
+
+
+def _split_pairs(
+    ps: list[tuple[int, Function]],
+    qs: list[tuple[int, Function]],
+    out: list[tuple[int, int]],
+    false: Function,
+) -> None:
+    """Append the intersecting ``(i, j)`` of two lists of disjoint guards covering one set.
+
+    When one side has a single guard it meets every guard of the other. Otherwise the
+    smaller side is cut in two halves, each guard of the larger side is sent to the half
+    it meets (cut in two when it meets both), and both halves are paired the same way:
+    about one intersection per guard of the larger side per halving, where testing
+    every pair costs their product.
+    """
+    if not ps or not qs:
+        return
+    if len(ps) == 1:
+        i = ps[0][0]
+        out.extend((i, j) for j, _ in qs)
+        return
+    if len(qs) == 1:
+        j = qs[0][0]
+        out.extend((i, j) for i, _ in ps)
+        return
+    if len(ps) < len(qs):
+        small, large = ps, qs
+    else:
+        small, large = qs, ps
+    half = len(small) // 2
+    small1, small2 = small[:half], small[half:]
+    union = small1[0][1]
+    for _, g in small1[1:]:
+        union = union | g
+    large1: list[tuple[int, Function]] = []
+    large2: list[tuple[int, Function]] = []
+    outside = None
+    for k, g in large:
+        inside = g & union
+        if inside == false:
+            large2.append((k, g))
+        elif inside == g:
+            large1.append((k, g))
+        else:
+            if outside is None:
+                outside = ~union
+            large1.append((k, inside))
+            large2.append((k, g & outside))
+    if small is qs:
+        _split_pairs(large1, small1, out, false)
+        _split_pairs(large2, small2, out, false)
+    else:
+        _split_pairs(small1, large1, out, false)
+        _split_pairs(small2, large2, out, false)

@@ -1,0 +1,97 @@
+"""``equivalent`` and ``includes`` against the algorithm they replaced.
+
+The reference is the one ``equivalent``/``includes`` used before they searched the
+product on the fly: build the whole product, then ``shortest_accepted``. The new search
+must return the very same answer (the same trace, letter for letter), which is also a
+shortest one (checked against the explicit-letter BFS of ``explicit.py``).
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from explicit import random_dfa, shortest_difference
+from ltlf_random import random_formula
+
+from lgts.automata import Automaton, equivalent, includes, to_dfa
+from lgts.automata.bdd import manager
+from lgts.logic import formula as F
+from lgts.logic import parse
+
+
+def reference(a: Automaton, b: Automaton, op: str):
+    """The previous implementation: the whole product, then its shortest accepted trace."""
+    return a.product(b, op).shortest_accepted()
+
+
+def check(a: Automaton, b: Automaton, *, explicit: bool = False) -> None:
+    for op, function in (("xor", equivalent), ("diff", includes)):
+        expected = reference(a, b, op)
+        answer = function(a, b)
+        assert answer == (expected is None, expected), op
+        if explicit:
+            brute = shortest_difference(a, b, op)
+            assert (expected is None) == (brute is None)
+            if brute is not None:
+                assert len(expected) == len(brute)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_random_automata_match_the_reference(seed):
+    rng = random.Random(7000 + seed)
+    atoms = ("a", "b", "c")[: rng.randint(1, 3)]
+    a = random_dfa(rng, atoms=atoms, max_states=rng.randint(1, 6))
+    b = random_dfa(rng, atoms=rng.choice([atoms, ("a", "c"), ("b",)]),
+                   max_states=rng.randint(1, 6))
+    check(a, b, explicit=True)
+    check(b, a)
+    # Minimised copies share guards with each other state for state: the matched path.
+    check(a.minimize(), a)
+    check(a, a.minimize())
+    check(a.minimize(), b.minimize(), explicit=True)
+
+
+def _formula(rng: random.Random) -> F.Formula:
+    return random_formula(rng, rng.randint(1, 7), atoms=("a", "b", "c", "d"))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_random_formulas_match_the_reference(seed):
+    rng = random.Random(8000 + seed)
+    f, g = _formula(rng), _formula(rng)
+    pairs = [
+        (to_dfa(f), to_dfa(g)),
+        (to_dfa(F.And(f, g)), to_dfa(f)),  # a subset
+        (to_dfa(f), to_dfa(F.Or(f, g))),
+        (to_dfa(f, minimize=False), to_dfa(f)),  # the same language, finer rows
+        (to_dfa(F.Or(f, g), minimize=False), to_dfa(F.And(g, f), minimize=False)),
+    ]
+    for a, b in pairs:
+        check(a, b)
+        check(b, a)
+
+
+def test_counterexample_is_letter_for_letter_the_old_one():
+    spec = parse("G(r1 -> F g1) & G(r2 -> F g2) & G !(g1 & g2)")
+    weaker = parse("G(r1 -> F g1) & G(r2 -> F g2)")
+    a, b = to_dfa(spec), to_dfa(weaker)
+    assert includes(a, b) == (True, None)
+    same, trace = includes(b, a)
+    assert not same and trace == reference(b, a, "diff")
+    assert len(trace) == 1 and {"g1", "g2"} <= trace[0]
+    same, trace = equivalent(a, b)
+    assert not same and trace == reference(a, b, "xor")
+
+
+def test_rows_with_an_empty_guard():
+    # Guards are disjoint and cover every letter; an empty one is tolerated.
+    mgr = manager()
+    x = mgr.atom("a")
+    a = Automaton(("a",), 0, frozenset({1}), (((1, x), (0, ~x), (1, mgr.false)),
+                                              ((1, mgr.true),)))
+    b = Automaton(("a",), 0, frozenset({1}), (((1, mgr.false), (0, mgr.true)),
+                                              ((1, mgr.true),)))
+    check(a, b, explicit=True)
+    check(b, a, explicit=True)
+    assert equivalent(a, a) == (True, None)
