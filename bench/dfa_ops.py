@@ -1,0 +1,300 @@
+"""Benchmark: DFA operations (equivalence, inclusion, MONA read-back) beside the translation.
+
+Measured in one process, on the same formulas, in the same run:
+
+- the anchors: the native translation of each operand (``to_dfa(f)``) and MONA's own
+  run (the ``mona -q -u -w`` process alone, on ``lgts.automata.mona.mona_program``);
+- ``equivalent(a, b)``, ``includes(a, b)`` and ``includes(b, a)``, each with its
+  shortest counterexample when there is one (median of ``--repeat`` runs);
+- the MONA read-back: ``lgts.automata.mona.parse_output`` on MONA's output;
+- specs nested 10,000 levels deep (``X`` x 10,000 and ``F`` x 10,000) and 1,000 deep,
+  whose ratio tells linear from quadratic.
+
+Families (assume-guarantee specs: hundreds of states, guards over about 20 atoms):
+
+- ``arbiter``: an arbiter of 10 clients, 9 served eventually and one at once, grants
+  mutually exclusive: ``G(ri -> F gi)`` (i < 9), ``G(r9 -> g9)``, ``G !(gi & gj)``
+  (i < j): 20 atoms, 514 states (the set of pending requests), about 160 transitions a
+  state. Each DFA is paired with one built another way: the same formula through
+  MONA, and the formula rewritten (``!F(ri & G !gi)``, ``!F(r9 & !g9)``,
+  ``!F(gi & gj)``, conjuncts in the reverse order) through the native translation.
+  Inclusion and counterexamples: against the arbiter without the mutual exclusion of
+  g0 and g1 (a strict superset, whose rows differ from the arbiter's), and against
+  the arbiter with ``G(r0 -> WX !r0)`` (a strict subset, told apart at the second
+  letter);
+- ``corpus``: two-player games of the shared corpus (Spot dialect), native against MONA:
+  ``Single-Counter/counter_06`` and ``Double-Counter/counters_04``.
+
+Times are seconds; the machine may be shared, so CPU seconds of this process (and of the
+mona child) are printed beside wall-clock ones, and the targets are judged on CPU
+seconds. ``--reference`` also times the algorithm ``equivalent``/``includes`` used before
+(build the whole product, then ``shortest_accepted``), once, and checks that it returns
+the same answer.
+
+    .venv/bin/python bench/dfa_ops.py                # about 2 minutes on 2 cores
+    .venv/bin/python bench/dfa_ops.py --reference    # plus the old algorithm (minutes)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import resource
+import shutil
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+#: the shared corpus beside the repository (or beside the folder of a git worktree)
+CORPUS = next((base / "shared" / "corpus" / "ltlf-synthesis" for base in
+               (ROOT.parent, ROOT.parent.parent) if (base / "shared" / "corpus").is_dir()),
+              ROOT.parent / "shared" / "corpus" / "ltlf-synthesis")
+GAMES = ("Two-player-Game/Single-Counter/System-first/counter_06.ltlf",
+         "Two-player-Game/Double-Counter/System-first/counters_04.ltlf")
+
+
+# -- formulas -------------------------------------------------------------------------------
+def arbiter(clients: int = 10, eventually: int = 9, *, rewritten: bool = False,
+            drop: tuple[int, int] | None = None, extra: str = "") -> str:
+    """The arbiter spec; ``rewritten`` gives an equivalent text, ``drop`` omits one mutex."""
+    parts = []
+    for i in range(clients):
+        if i < eventually:
+            parts.append(f"!F(r{i} & G !g{i})" if rewritten else f"G(r{i} -> F g{i})")
+        else:
+            parts.append(f"!F(r{i} & !g{i})" if rewritten else f"G(r{i} -> g{i})")
+    for i in range(clients):
+        for j in range(i + 1, clients):
+            if (i, j) != drop:
+                parts.append(f"!F(g{i} & g{j})" if rewritten else f"G !(g{i} & g{j})")
+    if extra:
+        parts.append(extra)
+    return " & ".join(reversed(parts) if rewritten else parts)
+
+
+# -- measurements ---------------------------------------------------------------------------
+@dataclass
+class Time:
+    wall: float
+    cpu: float
+
+    def __str__(self) -> str:
+        return f"{self.wall:.3f} / {self.cpu:.3f}"
+
+
+def timed(call: Callable[[], object]) -> tuple[object, Time]:
+    wall, cpu = time.perf_counter(), time.process_time()
+    value = call()
+    return value, Time(time.perf_counter() - wall, time.process_time() - cpu)
+
+
+def median_timed(call: Callable[[], object], repeat: int) -> tuple[object, Time]:
+    runs = [timed(call) for _ in range(repeat)]
+    return runs[0][0], Time(statistics.median(t.wall for _, t in runs),
+                            statistics.median(t.cpu for _, t in runs))
+
+
+def run_mona_timed(program: str) -> tuple[str, Time]:
+    """MONA's output and the wall and CPU time of the mona process alone."""
+    from lgts.automata.mona import run_mona
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    wall = time.perf_counter()
+    text = run_mona(program, timeout=600, memory_mb=8192)
+    wall = time.perf_counter() - wall
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return text, Time(wall, cpu)
+
+
+@dataclass
+class Operand:
+    """A DFA and what building it cost."""
+
+    label: str
+    dfa: object
+    anchor: Time | None  # its native translation, when it was built natively
+    read_back: tuple[int, Time, Time] | None = None  # MONA lines, mona run, read-back
+
+
+def native(label: str, text: str, dialect: str) -> Operand:
+    from lgts.automata import to_dfa
+    from lgts.logic import parse
+
+    formula = parse(text, dialect=dialect)
+    dfa, cost = timed(lambda: to_dfa(formula))
+    return Operand(label, dfa, cost)
+
+
+def through_mona(label: str, text: str, dialect: str) -> Operand:
+    from lgts.automata.mona import mona_program, parse_output
+    from lgts.logic import parse
+
+    program, names = mona_program(parse(text, dialect=dialect))
+    output, run = run_mona_timed(program)
+    raw, read = timed(lambda: parse_output(output, names))
+    lines = output.count("\nState ")
+    return Operand(label, raw.minimize(), None, (lines, run, read))
+
+
+OPS = ("equivalent(a, b)", "includes(a, b)", "includes(b, a)")
+
+
+def operations(a: Operand, b: Operand, repeat: int, reference: bool) -> list[dict]:
+    from lgts.automata import equivalent, includes
+
+    calls = {
+        "equivalent(a, b)": (lambda: equivalent(a.dfa, b.dfa), (a, b, "xor")),
+        "includes(a, b)": (lambda: includes(a.dfa, b.dfa), (a, b, "diff")),
+        "includes(b, a)": (lambda: includes(b.dfa, a.dfa), (b, a, "diff")),
+    }
+    anchors = [x.anchor.cpu for x in (a, b) if x.anchor is not None]
+    rows = []
+    for name in OPS:
+        call, (x, y, op) = calls[name]
+        answer, cost = median_timed(call, repeat)
+        row = {"op": name, "answer": answer, "time": cost, "ratio": cost.cpu / min(anchors)}
+        if reference:
+            old, old_cost = timed(lambda x=x, y=y, op=op: x.dfa.product(y.dfa, op)
+                                  .shortest_accepted())
+            row["reference"] = old_cost
+            row["same"] = answer == (old is None, old)
+        rows.append(row)
+    return rows
+
+
+def _answer(answer) -> str:
+    same, trace = answer
+    return "yes" if same else f"no, {len(trace)} letter{'s' if len(trace) != 1 else ''}"
+
+
+def deep(op: str, depth: int) -> tuple[int, Time]:
+    from lgts.automata import to_dfa
+    from lgts.logic import parse
+
+    formula = parse(f"{op} " * depth + "a")
+    dfa, cost = timed(lambda: to_dfa(formula))
+    return dfa.num_states, cost
+
+
+# -- the run --------------------------------------------------------------------------------
+def cases(only: set[str]) -> list[tuple[str, str, Callable[[], tuple[Operand, Operand]]]]:
+    out = []
+    if "arbiter" in only:
+        spec = arbiter()
+        built: dict[str, Operand] = {}
+
+        def base() -> Operand:
+            if "a" not in built:
+                built["a"] = native("arbiter (native)", spec, "default")
+            return built["a"]
+
+        out += [
+            ("arbiter", "MONA", lambda: (base(), through_mona("arbiter (MONA)", spec,
+                                                              "default"))),
+            ("arbiter", "rewritten", lambda: (base(), native(
+                "rewritten (native)", arbiter(rewritten=True), "default"))),
+            ("arbiter", "no g0/g1 mutex", lambda: (base(), native(
+                "no g0/g1 mutex", arbiter(drop=(0, 1)), "default"))),
+            ("arbiter", "& G(r0 -> WX !r0)", lambda: (base(), native(
+                "& G(r0 -> WX !r0)", arbiter(extra="G(r0 -> WX !r0)"), "default"))),
+        ]
+    if "corpus" in only and CORPUS.is_dir():
+        for game in GAMES:
+            text = (CORPUS / game).read_text()
+            name = Path(game).stem
+
+            def pair(text: str = text, name: str = name) -> tuple[Operand, Operand]:
+                return (native(f"{name} (native)", text, "spot"),
+                        through_mona(f"{name} (MONA)", text, "spot"))
+
+            out.append(("corpus", name, pair))
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="runs of each operation (median reported; default 3)")
+    parser.add_argument("--reference", action="store_true",
+                        help="also time the previous algorithm (whole product), once")
+    parser.add_argument("--only", default="arbiter,corpus,deep",
+                        help="comma-separated parts: arbiter, corpus, deep (default: all)")
+    args = parser.parse_args(argv)
+    only = set(args.only.split(","))
+    if shutil.which("mona") is None and only & {"arbiter", "corpus"}:
+        print("the mona binary is missing (apt-get install mona): cannot run the pairs")
+        return 2
+    print(f"# bench/dfa_ops.py {' '.join(sys.argv[1:])}")
+    load = os.getloadavg()
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+          f"{platform.python_version()}, load average {load[0]:.1f}")
+    print("times: wall / CPU seconds; operations: median of "
+          f"{args.repeat} runs; ratios: CPU of the operation / CPU of the native "
+          "translation of the faster operand\n")
+    from lgts.automata.bdd import paused_gc
+
+    ops_rows, reads = [], []
+    print("| family | b built | states a / b | atoms | native a | native b | operation "
+          "| answer | time | / native |" + (" before | same |" if args.reference else ""))
+    print("|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if args.reference else ""))
+    for family, how, build in cases(only):
+        a, b = build()
+        if b.read_back:
+            reads.append((family, b))
+        with paused_gc():
+            rows = operations(a, b, args.repeat, args.reference)
+        for row in rows:
+            ops_rows.append((family, row))
+            tail = ""
+            if args.reference:
+                tail = f" {row['reference']} | {'yes' if row['same'] else 'NO'} |"
+            print(f"| {family} | {how} | {a.dfa.num_states} / {b.dfa.num_states} | "
+                  f"{len(set(a.dfa.atoms) | set(b.dfa.atoms))} | {a.anchor} | "
+                  f"{b.anchor or '-'} | `{row['op']}` | {_answer(row['answer'])} | "
+                  f"{row['time']} | {row['ratio']:.3f} |{tail}", flush=True)
+    if reads:
+        print("\n| family | DFA | states | MONA lines | mona run | read-back | "
+              "read-back / mona run (CPU) |\n|---|---|---|---|---|---|---|")
+        for family, b in reads:
+            lines, run, read = b.read_back
+            print(f"| {family} | {b.label} | {b.dfa.num_states} | {lines} | {run} | {read} | "
+                  f"{read.cpu / max(run.cpu, 1e-9):.2f} |", flush=True)
+    deeps = []
+    if "deep" in only:
+        print("\n| spec | states | translation | 10,000 / 1,000 (CPU) |\n|---|---|---|---|")
+        for op in ("X", "F"):
+            small = deep(op, 1000)
+            large = deep(op, 10000)
+            deeps.append((op, large[1]))
+            for depth, (states, cost) in ((1000, small), (10000, large)):
+                ratio = f"{large[1].cpu / small[1].cpu:.1f}" if depth == 10000 else ""
+                print(f"| `{op}` x {depth:,} `a` | {states} | {cost} | {ratio} |", flush=True)
+    print("\n## targets (CPU seconds)")
+    if ops_rows:
+        slowest = max(ops_rows, key=lambda item: item[1]["time"].cpu)
+        worst = max(ops_rows, key=lambda item: item[1]["ratio"])
+        print(f"- equivalence and inclusion with counterexample under 1 s: slowest "
+              f"{slowest[1]['time'].cpu:.3f} s ({slowest[0]}, {slowest[1]['op']}): "
+              f"{'met' if slowest[1]['time'].cpu < 1 else 'not met'}")
+        print(f"- under 0.2x the native translation of either operand: worst "
+              f"{worst[1]['ratio']:.3f}x ({worst[0]}, {worst[1]['op']}): "
+              f"{'met' if worst[1]['ratio'] < 0.2 else 'not met'}")
+    for _, b in reads:
+        read = b.read_back[2]
+        print(f"- MONA read-back of {b.label}, {b.dfa.num_states} states, under 0.5 s: "
+              f"{read.cpu:.3f} s: {'met' if read.cpu < 0.5 else 'not met'}")
+    for op, cost in deeps:
+        print(f"- `{op}` x 10,000 under 5 s: {cost.cpu:.3f} s: "
+              f"{'met' if cost.cpu < 5 else 'not met'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
