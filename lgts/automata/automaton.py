@@ -289,8 +289,9 @@ class Automaton:
     def minimize(self, *, deadline: float | None = None) -> Automaton:
         """The minimal complete DFA of the same language (over non-empty traces).
 
-        Unreachable states are dropped, then states are merged by Moore's partition
-        refinement on the symbolic transitions; states are numbered breadth-first.
+        Unreachable states are dropped, then states are merged by partition refinement
+        on the symbolic transitions (:func:`_coarsest_partition`); states are numbered
+        breadth-first.
         ``deadline`` (a :func:`time.monotonic` time) raises
         :class:`~lgts.errors.BackendTimeout` when passed during the refinement.
         """
@@ -300,32 +301,7 @@ class Automaton:
     def _minimize(self, deadline: float | None = None) -> Automaton:
         order = self.reachable()
         out, accepting = self.out, self.accepting
-        block = [0] * len(out)
-        for q in order:
-            block[q] = 0 if q in accepting else 1
-        count = len({block[q] for q in order})
-        # Refine until stable; a partition into single states cannot split further.
-        while count < len(order):
-            signatures: dict[tuple, int] = {}
-            new_block = [0] * len(out)
-            for n, q in enumerate(order):
-                if deadline is not None and n % 64 == 0:
-                    _check_deadline(deadline, "the minimisation")
-                merged: dict[int, Function] = {}
-                for dst, guard in out[q]:
-                    b = block[dst]
-                    seen = merged.get(b)
-                    merged[b] = guard if seen is None else seen | guard
-                # The guards themselves, not int(guard): an OR computed for one state and
-                # then dropped may be garbage-collected by CUDD, and the same function
-                # rebuilt for another state gets another node address. Holding the
-                # Functions in the signature keeps them alive for the whole round.
-                signature = (block[q], frozenset(merged.items()))
-                new_block[q] = signatures.setdefault(signature, len(signatures))
-            block = new_block
-            if len(signatures) == count:
-                break
-            count = len(signatures)
+        block = _coarsest_partition(out, order, accepting, deadline)
         # Renumber blocks breadth-first from the initial block.
         rep: dict[int, int] = {}
         for q in order:
@@ -363,6 +339,99 @@ class Automaton:
         for src, guard, dst in self.transitions():
             graph.add_edge(src, dst, guard=self.guard_formula(guard), bdd=guard)
         return graph
+
+
+def _coarsest_partition(
+    out: tuple[tuple[tuple[int, Function], ...], ...],
+    order: list[int],
+    accepting: frozenset[int],
+    deadline: float | None,
+) -> list[int]:
+    """The block of each state in ``order``: the coarsest partition stable under ``out``.
+
+    Moore's refinement with a work list: a round recomputes the signature (the guards
+    into each block) of only those states with a successor whose block changed in the
+    round before, and compares them within their block with one state whose signature
+    cannot have changed. The part of a split block that keeps its number is that state's
+    group or, when every state of the block was recomputed, the largest group. A chain
+    of n states splits one state a round, as in Moore's refinement, but each round costs
+    its predecessors alone instead of all n states; the partition is the same (there is
+    one coarsest stable partition).
+    """
+    block = [0] * len(out)
+    for q in order:
+        block[q] = 0 if q in accepting else 1
+    members: dict[int, set[int]] = {}
+    for q in order:
+        members.setdefault(block[q], set()).add(q)
+    preds: list[list[int]] = [[] for _ in out]
+    for q in order:
+        for dst, _ in out[q]:
+            preds[dst].append(q)
+    dirty: set[int] = set(order)
+    fresh = 2
+    checked = 0
+    while dirty:
+        by_block: dict[int, list[int]] = {}
+        for q in dirty:
+            by_block.setdefault(block[q], []).append(q)
+        changed: list[int] = []
+        for number, states in by_block.items():
+            checked += len(states)
+            if deadline is not None and checked > 64:
+                checked = 0
+                _check_deadline(deadline, "the minimisation")
+            moved, fresh = _split_block(out, block, members, number, states, fresh)
+            changed.extend(moved)
+        dirty = {p for q in changed for p in preds[q]}
+    return block
+
+
+def _split_block(
+    out: tuple[tuple[tuple[int, Function], ...], ...],
+    block: list[int],
+    members: dict[int, set[int]],
+    number: int,
+    states: list[int],
+    fresh: int,
+) -> tuple[list[int], int]:
+    """Regroup the recomputed ``states`` of block ``number``; return those that moved."""
+    groups: dict[frozenset, list[int]] = {}
+    for q in states:
+        groups.setdefault(_signature(out[q], block), []).append(q)
+    inside = members[number]
+    stay: frozenset | None = None
+    if len(states) < len(inside):
+        recomputed = set(states)
+        witness = next(q for q in inside if q not in recomputed)
+        stay = _signature(out[witness], block)
+    elif len(groups) > 1:
+        stay = max(groups, key=lambda key: len(groups[key]))
+    moved: list[int] = []
+    for signature, group in groups.items():
+        if signature == stay or (stay is None and len(groups) == 1):
+            continue
+        members[fresh] = set(group)
+        inside.difference_update(group)
+        for q in group:
+            block[q] = fresh
+        moved.extend(group)
+        fresh += 1
+    return moved, fresh
+
+
+def _signature(row: tuple[tuple[int, Function], ...], block: list[int]) -> frozenset:
+    """The guards of ``row`` merged by the block of their target, as a hashable key."""
+    merged: dict[int, Function] = {}
+    for dst, guard in row:
+        b = block[dst]
+        seen = merged.get(b)
+        merged[b] = guard if seen is None else seen | guard
+    # The guards themselves, not int(guard): an OR computed for one state and then
+    # dropped may be garbage-collected by CUDD, and the same function rebuilt for another
+    # state gets another node address. Holding the Functions in the keys keeps them alive
+    # while they are compared.
+    return frozenset(merged.items())
 
 
 _first = itemgetter(0)  #: sort key of (state, guard) pairs

@@ -179,11 +179,15 @@ class _Translator:
     def _until(self, a: int, b: int) -> int:
         if b in (self.true, self.false) or a == self.false:
             return b
+        if a == self.true and self.nodes[b][:2] == (_U, self.true):
+            return b  # F F g = F g: keeps F nested 10,000 times one obligation deep
         return self._intern((_U, a, b))
 
     def _release(self, a: int, b: int) -> int:
         if b in (self.true, self.false) or a == self.true:
             return b
+        if a == self.false and self.nodes[b][:2] == (_R, self.false):
+            return b  # G G g = G g
         return self._intern((_R, a, b))
 
     # -- one step as a BDD -----------------------------------------------------------
@@ -302,9 +306,11 @@ class _Translator:
     def successors(self, state: Function) -> list[tuple[Function, Function]]:
         """The (successor state, guard) pairs of a state (successors in canonical form)."""
         bdd = self.bdd
-        support = bdd.support(state)
+        support = _small_support(state)
+        if support is None:
+            support = bdd.support(state)
         substitution = {var: self.step(self.obligation_node[var]) for var in support}
-        combined = bdd.let(substitution, state) if substitution else state
+        combined = _compose(bdd, state, substitution) if substitution else state
         if self.constraint is not None:
             combined = combined & self.constraint
         return self._split(combined)
@@ -352,12 +358,19 @@ class _Translator:
                         frontier.append(child)
         return [(node, pending[node]) for node in frontier]
 
-    def accepting(self, state: Function) -> bool:
-        support = self.bdd.support(state)
-        strong = set(self.strong_vars)
-        values = {var: var not in strong for var in support}
-        return self.bdd.let(values, state) == self.mgr.true if values else (
-            state == self.mgr.true)
+    def accepting(self, state: Function, strong: set[str] | None = None) -> bool:
+        """Whether ``state`` holds with every strong obligation false and every weak one true.
+
+        One path of the BDD is followed, so the cost does not grow with the number of
+        variables of the manager (``let`` and ``support`` take time in it).
+        """
+        if strong is None:
+            strong = set(self.strong_vars)
+        node = state
+        while node.var is not None:
+            child = node.low if node.var in strong else node.high
+            node = ~child if node.negated else child
+        return node == self.mgr.true
 
     # -- implications between obligations ------------------------------------------------
     def _reachable(self, root: int) -> list[int]:
@@ -515,12 +528,66 @@ class _Translator:
                 row.append((target, guard))
             rows.append(tuple(row))
             i += 1
-        accepting = [n for n, s in enumerate(states) if n != 0 and self.accepting(s)]
+        strong = set(self.strong_vars)
+        accepting = [n for n, s in enumerate(states) if n != 0 and self.accepting(s, strong)]
         if self.accepting(initial):  # pragma: no cover - S(root) is never accepting
             accepting.append(0)
         # The guards of each state partition the letters by construction (they are the
         # disjoint paths of one BDD), so the automaton is complete and deterministic.
         return Automaton(tuple(sorted(F.atoms(formula))), 0, frozenset(accepting), tuple(rows))
+
+
+#: States of at most this many BDD nodes get their support and substitution without
+#: ``support`` and ``let``, whose cost grows with the number of variables (10,000 for
+#: ``X`` nested 10,000 times, each state one of them).
+_SMALL = 16
+
+
+def _small_support(u: Function) -> set[str] | None:
+    """The variables of ``u`` when it has at most ``_SMALL`` nodes, else None."""
+    if u.dag_size > _SMALL:
+        return None
+    names: set[str] = set()
+    seen: set[Function] = set()
+    stack = [u]
+    while stack:
+        node = stack.pop()
+        if node.var is not None and node not in seen:
+            seen.add(node)
+            names.add(node.var)
+            stack.append(node.low)
+            stack.append(node.high)
+    return names
+
+
+def _compose(bdd: Any, u: Function, substitution: dict[str, Function]) -> Function:
+    """``u`` with each variable replaced by its function, simultaneously.
+
+    On a state of at most ``_SMALL`` nodes, one or two variables are replaced by Shannon
+    expansion (cofactors taken on the nodes, then ``ite``); otherwise by CUDD's vector
+    composition (``let``).
+    """
+    if len(substitution) > 2 or u.dag_size > _SMALL:
+        return bdd.let(substitution, u)
+    (var, by), *rest = substitution.items()
+    level = bdd.level_of_var(var)
+    high, low = _cofactor(bdd, u, var, level, True), _cofactor(bdd, u, var, level, False)
+    if rest:
+        high, low = _compose(bdd, high, dict(rest)), _compose(bdd, low, dict(rest))
+    return bdd.ite(by, high, low)
+
+
+def _cofactor(bdd: Any, u: Function, var: str, level: int, value: bool) -> Function:
+    """``u`` with ``var`` (at ``level``) set to ``value``, node by node (``u`` is small)."""
+    if u.var is None or u.level > level:
+        return u
+    low, high = u.low, u.high
+    if u.var == var:
+        child = high if value else low
+    else:
+        child = bdd.ite(bdd.var(u.var), _cofactor(bdd, high, var, level, value),
+                        _cofactor(bdd, low, var, level, value))
+    return ~child if u.negated else child
 
 
 def _restrict(u: Function, care: Function) -> Function:
