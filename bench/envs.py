@@ -27,13 +27,13 @@ import time
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-import gymnasium as gym  # noqa: E402
-import minigrid  # noqa: E402, F401  (registers MiniGrid-*)
-import numpy as np  # noqa: E402
-from minigrid.wrappers import FullyObsWrapper, ImgObsWrapper  # noqa: E402
+import gymnasium as gym
+import minigrid  # noqa: F401  (registers MiniGrid-*)
+import numpy as np
+from minigrid.wrappers import FullyObsWrapper, ImgObsWrapper
 
-import lgts.envs  # noqa: E402
-from lgts.envs.labelling import LabellingWrapper  # noqa: E402
+import lgts.envs
+from lgts.envs.labelling import LabellingWrapper
 
 #: Figures measured earlier on the reference machine (steps/s).
 ANCHOR_FULL = 7400

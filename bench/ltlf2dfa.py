@@ -319,6 +319,49 @@ def measure_corpus(files: list[Path], args, worker: NativeWorker) -> list[tuple[
     return out
 
 
+def report_targets(rows: list[Row], corpus: list[tuple[str, Result, Result]]) -> None:
+    """Print the targets, as judged from this run."""
+    print("\n## targets")
+    verdicts = []
+
+    def target(text: str, ok: bool | None) -> None:
+        verdicts.append(ok)
+        print(f"- {text}: {'met' if ok else 'not met' if ok is not None else 'not measured'}")
+
+    def find(family: str, k: int) -> Row | None:
+        return next((r for r in rows if r.family == family and r.k == k), None)
+
+    for family, k, bound in (("nested", 20, 1.0), ("nested", 64, 10.0), ("uright", 40, 1.0)):
+        row = find(family, k)
+        wall = row.results["native"].wall if row else None
+        shown = "not run" if wall is None else f"{wall:.3f} s"
+        target(f"native {family} k={k} under {bound:g} s ({shown})",
+               None if wall is None else wall < bound)
+    worst = []
+    for row in rows:
+        if row.family == "conj" and isinstance(row.k, int) and row.k <= 12:
+            bare, native = row.bare_mona(), row.results["native"]
+            if bare and native.wall:
+                worst.append((native.wall / bare.wall, row.k))
+    if worst:
+        ratio, k = max(worst)
+        target(f"conj within 3x of bare MONA up to k=12 (worst {ratio:.2f}x at k={k})",
+               ratio <= 3)
+    ratios = [n.wall / m.wall for _, n, m in corpus if n.wall and m.wall]
+    if ratios:
+        median = statistics.median(ratios)
+        both = len(ratios)
+        only_native = sum(1 for _, n, m in corpus if n.wall and not m.wall)
+        only_mona = sum(1 for _, n, m in corpus if m.wall and not n.wall)
+        native_sum = sum(n.wall for _, n, m in corpus if n.wall and m.wall)
+        mona_sum = sum(m.wall for _, n, m in corpus if n.wall and m.wall)
+        print(f"\ncorpus: {len(corpus)} files; both finished {both}; only native {only_native}; "
+              f"only MONA {only_mona}; total wall over the common files: native "
+              f"{native_sum:.2f} s, bare MONA {mona_sum:.2f} s")
+        target(f"corpus median native / bare MONA within 3x (median {median:.2f}x over "
+               f"{both} files)", median <= 3)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true",
@@ -396,45 +439,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         worker.close()
 
-    print("\n## targets")
-    verdicts = []
-
-    def target(text: str, ok: bool | None) -> None:
-        verdicts.append(ok)
-        print(f"- {text}: {'met' if ok else 'not met' if ok is not None else 'not measured'}")
-
-    def find(family: str, k: int) -> Row | None:
-        return next((r for r in rows if r.family == family and r.k == k), None)
-
-    for family, k, bound in (("nested", 20, 1.0), ("nested", 64, 10.0), ("uright", 40, 1.0)):
-        row = find(family, k)
-        wall = row.results["native"].wall if row else None
-        shown = "not run" if wall is None else f"{wall:.3f} s"
-        target(f"native {family} k={k} under {bound:g} s ({shown})",
-               None if wall is None else wall < bound)
-    worst = []
-    for row in rows:
-        if row.family == "conj" and isinstance(row.k, int) and row.k <= 12:
-            bare, native = row.bare_mona(), row.results["native"]
-            if bare and native.wall:
-                worst.append((native.wall / bare.wall, row.k))
-    if worst:
-        ratio, k = max(worst)
-        target(f"conj within 3x of bare MONA up to k=12 (worst {ratio:.2f}x at k={k})",
-               ratio <= 3)
-    ratios = [n.wall / m.wall for _, n, m in corpus if n.wall and m.wall]
-    if ratios:
-        median = statistics.median(ratios)
-        both = len(ratios)
-        only_native = sum(1 for _, n, m in corpus if n.wall and not m.wall)
-        only_mona = sum(1 for _, n, m in corpus if m.wall and not n.wall)
-        native_sum = sum(n.wall for _, n, m in corpus if n.wall and m.wall)
-        mona_sum = sum(m.wall for _, n, m in corpus if n.wall and m.wall)
-        print(f"\ncorpus: {len(corpus)} files; both finished {both}; only native {only_native}; "
-              f"only MONA {only_mona}; total wall over the common files: native "
-              f"{native_sum:.2f} s, bare MONA {mona_sum:.2f} s")
-        target(f"corpus median native / bare MONA within 3x (median {median:.2f}x over "
-               f"{both} files)", median <= 3)
+    report_targets(rows, corpus)
     return 0
 
 

@@ -37,20 +37,20 @@ from pathlib import Path
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-import gymnasium as gym  # noqa: E402
-import minigrid  # noqa: E402, F401  (registers MiniGrid-*)
-import numpy as np  # noqa: E402
-import torch  # noqa: E402
-from gymnasium.wrappers import TimeLimit  # noqa: E402
-from minigrid.wrappers import FullyObsWrapper, ImgObsWrapper  # noqa: E402
-from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
+import gymnasium as gym
+import minigrid  # noqa: F401  (registers MiniGrid-*)
+import numpy as np
+import torch
+from gymnasium.wrappers import TimeLimit
+from minigrid.wrappers import FullyObsWrapper, ImgObsWrapper
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import DummyVecEnv
 
-import lgts.envs  # noqa: E402
-from lgts.curriculum import Teacher, TeacherConfig  # noqa: E402
-from lgts.resources import specs_dir  # noqa: E402
-from lgts.rl.rundir import load_graph  # noqa: E402
-from lgts.rl.student import EdgePolicy, PPOStudent, ppo_settings  # noqa: E402
+import lgts.envs
+from lgts.curriculum import Teacher, TeacherConfig
+from lgts.resources import specs_dir
+from lgts.rl.rundir import load_graph
+from lgts.rl.student import EdgePolicy, PPOStudent, ppo_settings
 
 #: Steps/s of SB3 PPO with a small CNN on DoorKey-8x8, 8 DummyVecEnv copies, 2 cores
 #: (the figure of the project's tracker issue 5).

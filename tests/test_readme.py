@@ -47,7 +47,7 @@ def test_python_api_block_runs(monkeypatch):
     monkeypatch.chdir(ROOT)
     (block,) = [b for b in _blocks("python") if "graph_edit_distance" in b]
     namespace: dict = {}
-    exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102
+    exec(compile(block, "README.md", "exec"), namespace)
     assert namespace["same"] is False and len(namespace["trace"]) == 1
     assert namespace["graph_edit_distance"](namespace["llm"], namespace["oracle"]).value == 2
 

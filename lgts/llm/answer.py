@@ -96,10 +96,10 @@ class _AnswerBuilder(Transformer_NonRecursive):
                     found.append(item)
         return tuple(found)
 
-    def negated(self, *children):  # noqa: D102
+    def negated(self, *children):
         return F.Not(children[-1])
 
-    def strict_conj(self, *children):  # noqa: D102
+    def strict_conj(self, *children):
         return self._literals(children)
 
     loose_conj = strict_conj
@@ -114,10 +114,10 @@ class _AnswerBuilder(Transformer_NonRecursive):
     arrow_path = _path
     comma_path = _path
 
-    def line(self, path):  # noqa: D102
+    def line(self, path):
         return path
 
-    def state_text(self, state):  # noqa: D102
+    def state_text(self, state):
         return state
 
 

@@ -180,7 +180,7 @@ def _prop(node: F.Formula, names: frozenset[str], budget: int) -> bool:
 _NOT, _AND, _OR, _EQUIV = range(4)
 
 
-def _prop_deep(root: F.Formula, names: frozenset[str]) -> bool:  # noqa: C901
+def _prop_deep(root: F.Formula, names: frozenset[str]) -> bool:
     """Evaluate on one letter with an explicit stack; ``&``, ``|``, ``->`` short-circuit."""
     values: list[bool] = []
     # Formulas to evaluate, and (continuation, right operand) pairs.

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from walking import PICKUP, plan
 
-import lgts.envs  # noqa: F401  (registers the ids)
+import lgts.envs
 from lgts.envs.doorkey import DoorKeyEnv
 from lgts.envs.labelling import Labelled, LabellingWrapper, label_trace
 

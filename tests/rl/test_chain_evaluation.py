@@ -13,7 +13,7 @@ from lgts.rl.evaluate import ChainEvaluation, evaluate_chain
 
 # the scripted-walk helpers of the environment tests
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), os.pardir, "envs"))
-from walking import FORWARD, LEFT, PICKUP, TOGGLE, plan  # noqa: E402
+from walking import FORWARD, LEFT, PICKUP, TOGGLE, plan
 
 OUT, K2, DOOR, GOAL = "At(OutsideRoom)", "Holding(Key_2)", "Unlocked(Door)", "At(Green_Goal)"
 SIZE = 7
