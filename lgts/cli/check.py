@@ -73,7 +73,7 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.errors import suggest
     from lgts.logic import atoms, holds
 
-    formula = load_spec(args.spec)
+    formula = load_spec(args.spec, args.timeout)
     trace = load_trace(args.trace)
     dfa = translate(formula, args, args.spec)
     names = atoms(formula)

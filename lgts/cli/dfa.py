@@ -48,13 +48,16 @@ def register(sub: Any) -> None:
     p.set_defaults(func=_run)
 
 
-def load_spec(path: str) -> Formula:
+def load_spec(path: str, timeout: float | None = None) -> Formula:
     """Parse the spec file at ``path`` (its ``%dialect`` line is honoured).
+
+    A positive ``timeout`` (seconds, ``--timeout``) bounds the parsing too.
 
     Raises:
         FileNotFoundError: no such file (the CLI prints it and exits 2).
         SpecSyntaxError: the formula does not parse.
         InputError: the file is not UTF-8 text.
+        BackendTimeout: parsing ran past ``timeout``.
     """
     from pathlib import Path
 
@@ -64,8 +67,13 @@ def load_spec(path: str) -> Formula:
     spec = Path(path)
     if not spec.exists():
         raise FileNotFoundError(2, "no such file", path)
+    deadline = None
+    if timeout is not None and timeout > 0:
+        import time
+
+        deadline = time.monotonic() + timeout
     try:
-        return parse_file(spec)
+        return parse_file(spec, deadline=deadline)
     except UnicodeDecodeError as err:
         raise InputError(f"{path}: not a UTF-8 text file ({err.reason} at byte "
                          f"{err.start})") from None
@@ -115,7 +123,7 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.format not in FORMATS:
         raise UnknownNameError("format", args.format, FORMATS)
-    formula = load_spec(args.spec)
+    formula = load_spec(args.spec, args.timeout)
     dfa = translate(formula, args, args.spec)
     with nesting_guard(args.spec, formula, step=f"print its DFA as {args.format}"):
         text = render(dfa, args.format, name=args.spec)

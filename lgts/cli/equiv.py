@@ -36,7 +36,7 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.cli._common import write_output
     from lgts.cli.dfa import load_spec, translate
 
-    fa, fb = load_spec(args.a), load_spec(args.b)
+    fa, fb = load_spec(args.a, args.timeout), load_spec(args.b, args.timeout)
     da, db = translate(fa, args, args.a), translate(fb, args, args.b)
     same, trace = equivalent(da, db)
     result: dict[str, Any] = {

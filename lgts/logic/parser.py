@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import re
+import time
 from functools import cache
 from pathlib import Path
 
@@ -26,7 +27,7 @@ from lark import Lark, Token, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from lark.visitors import Transformer_NonRecursive
 
-from lgts.errors import SpecSyntaxError, UnknownNameError
+from lgts.errors import BackendTimeout, SpecSyntaxError, UnknownNameError
 from lgts.logic import formula as F
 from lgts.resources import grammar_path
 
@@ -257,7 +258,13 @@ def split_dialect(text: str, file: str = "<string>") -> tuple[str | None, str]:
     return name, " " * len(lines[0]) + ("\n" + lines[1] if len(lines) > 1 else "")
 
 
-def parse(text: str, dialect: str | None = None, *, file: str = "<string>") -> F.Formula:
+def parse(
+    text: str,
+    dialect: str | None = None,
+    *,
+    file: str = "<string>",
+    deadline: float | None = None,
+) -> F.Formula:
     """Parse one LTLf formula.
 
     Args:
@@ -266,10 +273,13 @@ def parse(text: str, dialect: str | None = None, *, file: str = "<string>") -> F
             file's ``%dialect`` line decides, else the default. An explicit argument
             overrides the file's line.
         file: the name used in error messages.
+        deadline: a :func:`time.monotonic` time; parsing past it raises
+            :class:`~lgts.errors.BackendTimeout` (a 20 MB formula takes about a minute).
 
     Raises:
         SpecSyntaxError: the text does not parse; the message gives line, column, the
             offending token, what was expected and a caret under the spot.
+        BackendTimeout: the deadline passed.
 
     Examples:
         >>> parse("G !At(Lava)")
@@ -282,17 +292,34 @@ def parse(text: str, dialect: str | None = None, *, file: str = "<string>") -> F
     declared, body = split_dialect(text, file)
     chosen = dialect or declared or "default"
     try:
-        return _parser(chosen).parse(body)
+        if deadline is None:
+            return _parser(chosen).parse(body)
+        return _parse_until(_parser(chosen), body, file, deadline)
     except UnexpectedInput as err:
         raise syntax_error(err, body, file) from None
     except _EmptyAtom as err:
         raise err.located(body, file) from None
 
 
-def parse_file(path: str | os.PathLike[str], dialect: str | None = None) -> F.Formula:
-    """Parse the ``.ltlf`` file at ``path`` (one formula, free layout, ``#`` comments)."""
+def _parse_until(parser: Lark, body: str, file: str, deadline: float) -> F.Formula:
+    """Parse token by token, looking at the clock every 4096 tokens."""
+    interactive = parser.parse_interactive(body)
+    for count, _ in enumerate(interactive.iter_parse()):
+        if count % 4096 == 0 and time.monotonic() > deadline:
+            raise BackendTimeout(f"{file}: parsing ran past the time limit "
+                                 f"(after {count} tokens)")
+    return interactive.feed_eof()
+
+
+def parse_file(
+    path: str | os.PathLike[str], dialect: str | None = None, *, deadline: float | None = None
+) -> F.Formula:
+    """Parse the ``.ltlf`` file at ``path`` (one formula, free layout, ``#`` comments).
+
+    ``deadline`` is as for :func:`parse`.
+    """
     path = Path(path)
-    return parse(path.read_text(encoding="utf-8"), dialect, file=str(path))
+    return parse(path.read_text(encoding="utf-8"), dialect, file=str(path), deadline=deadline)
 
 
 def file_dialect(path: str | os.PathLike[str]) -> str:
