@@ -347,12 +347,6 @@ def parse_output(
 ) -> Automaton:
     """Read MONA's textual DFA (``mona -u -w``) into an :class:`Automaton`.
 
-    Each line is one path of the BDD of its state (``X`` for a variable the path skips),
-    and MONA lists the paths of a state depth first, the 0 branch before the 1 branch.
-    So a line leaves the previous one where that one last took a 0 branch, and the cube
-    of the shared prefix is kept from the previous line: about two BDD operations a line
-    (a line that does not follow that order is read on its own, with the same result).
-
     Args:
         text: MONA's standard output.
         names: the atom names; variable ``A{i}`` is ``names[i]``.
@@ -367,8 +361,48 @@ def parse_output(
         BackendError: the text is not a MONA DFA.
         BackendTimeout: the deadline passed.
     """
-    atoms, num_states, final = _read_header(text, names)
-    rows = _read_transitions(text, atoms, num_states, deadline)
+    mgr = manager()
+    free = _FREE.search(text)
+    initial = _INITIAL.search(text)
+    accepting = _ACCEPTING.search(text)
+    count = _COUNT.search(text)
+    if not (free and initial and accepting and count):
+        raise BackendError(f"cannot read mona's output: {text.strip()[:300]!r}")
+    variables = free.group(1).split()
+    index = {f"A{i}": name for i, name in enumerate(names)}
+    try:
+        atoms = [index[v] for v in variables]
+    except KeyError as err:
+        raise BackendError(f"mona reports an unknown variable {err.args[0]!r}") from None
+    num_states = int(count.group(1))
+    if int(initial.group(1)) != 0:
+        raise BackendError(f"mona's initial state is {initial.group(1)}, expected 0")
+    final = {int(s) for s in accepting.group(1).split()}
+    literals = [(mgr.atom(a), ~mgr.atom(a)) for a in atoms]
+    cubes: dict[str, Function] = {}
+    rows: list[dict[int, Function]] = [{} for _ in range(num_states)]
+    for number, (src_text, bits, dst_text) in enumerate(_TRANSITION.findall(text)):
+        if deadline is not None and number % 8192 == 0 and time.monotonic() > deadline:
+            raise BackendTimeout("reading mona's automaton ran past the time limit")
+        guard = cubes.get(bits)
+        if guard is None:
+            if len(bits) != len(atoms):
+                raise BackendError(f"mona transition 'State {src_text}: {bits} -> state "
+                                   f"{dst_text}' has {len(bits)} bits, expected {len(atoms)}")
+            guard = mgr.true
+            for (pos, neg), bit in zip(literals, bits):
+                if bit == "1":
+                    guard = guard & pos
+                elif bit == "0":
+                    guard = guard & neg
+            cubes[bits] = guard
+        src, dst = int(src_text), int(dst_text)
+        if not (src < num_states and dst < num_states):
+            raise BackendError(f"mona transition {src} -> {dst} names a state outside "
+                               f"0..{num_states - 1}")
+        row = rows[src]
+        seen = row.get(dst)
+        row[dst] = guard if seen is None else seen | guard
     if len(rows[0]) != 1:
         raise BackendError(f"mona's state 0 leads to {sorted(rows[0])}; expected one state")
     (start,) = rows[0]
@@ -382,85 +416,6 @@ def parse_output(
         tuple(sorted(names)), num_states, frozenset(final),
         tuple(tuple(sorted(row.items(), key=_first)) for row in rows),
     )
-
-
-def _read_header(text: str, names: Sequence[str]) -> tuple[list[str], int, set[int]]:
-    """The atoms in MONA's variable order, the number of states and the accepting ones."""
-    free = _FREE.search(text)
-    initial = _INITIAL.search(text)
-    accepting = _ACCEPTING.search(text)
-    count = _COUNT.search(text)
-    if not (free and initial and accepting and count):
-        raise BackendError(f"cannot read mona's output: {text.strip()[:300]!r}")
-    index = {f"A{i}": name for i, name in enumerate(names)}
-    try:
-        atoms = [index[v] for v in free.group(1).split()]
-    except KeyError as err:
-        raise BackendError(f"mona reports an unknown variable {err.args[0]!r}") from None
-    if int(initial.group(1)) != 0:
-        raise BackendError(f"mona's initial state is {initial.group(1)}, expected 0")
-    return atoms, int(count.group(1)), {int(s) for s in accepting.group(1).split()}
-
-
-def _read_transitions(
-    text: str, atoms: Sequence[str], num_states: int, deadline: float | None
-) -> list[dict[int, Function]]:
-    """Per state, its successors and their guards (the ORs of the cubes of their lines)."""
-    mgr = manager()
-    literals = [(~mgr.atom(a), mgr.atom(a)) for a in atoms]  # by bit: 0, 1
-    width = len(atoms)
-    #: the literals of a line's bits from where it leaves the previous line, by those bits
-    plans: dict[str, list[tuple[int, Function]]] = {}
-    #: before[t]: the cube of the previous line's literals left of position t (where the
-    #: previous line has a literal at t)
-    before = [mgr.true] * (width + 1)
-    by_text: list[dict[str, Function]] = [{} for _ in range(num_states)]
-    row = by_text[0]
-    src_text, previous = None, ""
-    for number, (src, bits, dst) in enumerate(_TRANSITION.findall(text)):
-        if deadline is not None and number % 8192 == 0 and time.monotonic() > deadline:
-            raise BackendTimeout("reading mona's automaton ran past the time limit")
-        if len(bits) != width:
-            raise BackendError(f"mona transition 'State {src}: {bits} -> state {dst}' has "
-                               f"{len(bits)} bits, expected {width}")
-        if src != src_text:
-            row = by_text[_state(src, dst, num_states)]
-            src_text, start = src, 0
-        else:
-            start = previous.rfind("0")
-            if start < 0 or bits[start] != "1" or not bits.startswith(previous[:start]):
-                start = 0  # not in depth-first order: read the line from its first bit
-        suffix = bits[start:]
-        plan = plans.get(suffix)
-        if plan is None:
-            plan = plans[suffix] = [(start + t, literals[start + t][bit == "1"])
-                                    for t, bit in enumerate(suffix) if bit != "X"]
-        cube = before[start]
-        for position, literal in plan:
-            before[position] = cube
-            cube = cube & literal
-        seen = row.get(dst)
-        row[dst] = cube if seen is None else seen | cube
-        previous = bits
-    rows: list[dict[int, Function]] = []
-    for src_number, texts in enumerate(by_text):
-        merged: dict[int, Function] = {}
-        for dst, guard in texts.items():
-            target = _state(dst, dst, num_states, src_number)
-            seen = merged.get(target)
-            merged[target] = guard if seen is None else seen | guard
-        rows.append(merged)
-    return rows
-
-
-def _state(number: str, dst: str, num_states: int, src: int | None = None) -> int:
-    """A state number of a transition line, checked against the number of states."""
-    state = int(number)
-    if state >= num_states:
-        source = number if src is None else src
-        raise BackendError(f"mona transition {source} -> {dst} names a state outside "
-                           f"0..{num_states - 1}")
-    return state
 
 
 def _first(pair: tuple[int, Function]) -> int:
