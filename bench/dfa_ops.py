@@ -31,7 +31,7 @@ seconds. ``--reference`` also times the algorithm ``equivalent``/``includes`` us
 (build the whole product, then ``shortest_accepted``), once, and checks that it returns
 the same answer.
 
-    .venv/bin/python bench/dfa_ops.py                # about 2 minutes on 2 cores
+    .venv/bin/python bench/dfa_ops.py                # about 5 minutes on 2 loaded cores
     .venv/bin/python bench/dfa_ops.py --reference    # plus the old algorithm (minutes)
 """
 
