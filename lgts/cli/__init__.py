@@ -34,6 +34,8 @@ COMMANDS = (
     "train",
     "evaluate",
     "plot",
+    "experiment",
+    "report",
 )
 
 

@@ -27,7 +27,8 @@ _RUN_FLAGS = {
 
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
-    from lgts.cli.simulate import DEFAULT_BUDGET
+    from lgts.curriculum.config import DEFAULT_BUDGET
+    from lgts.rl.names import APPROACHES
 
     p = sub.add_parser(
         "train",
@@ -51,18 +52,21 @@ def register(sub: Any) -> None:
     p.add_argument("--domain", metavar="DOMAIN", default=None,
                    help="the domain used to read GRAPH (default: the llm.json's 'domain' "
                         "key, or the domain.toml next to the spec)")
-    p.add_argument("--approach", choices=("lgts", "agts"), default=None,
+    p.add_argument("--approach", choices=APPROACHES, default=None,
                    help="recorded in the result (default: lgts for an llm.json, agts for "
                         "a spec)")
     p.add_argument("--teacher", metavar="NAME", default=None,
                    help="epsilon-greedy (default, the paper's), ucb, thompson or progress")
     p.add_argument("--teacher-set", metavar="KEY=VALUE", nargs="+", action="extend",
-                   default=None, help="teacher settings: epsilon, alpha, eta, mu, ...")
+                   default=None,
+                   help="teacher settings: epsilon, alpha, eta, mu, convergence (paper or "
+                        "robust), q_init (zero, max or a number), ...")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help=f"stop after N interactions (default {DEFAULT_BUDGET:,})")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="the run's seed (0)")
     p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions per teacher step (1000)")
+                   help="interactions the teacher asks for per step (1000); PPO spends "
+                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
     p.add_argument("--horizon", type=int, default=None, metavar="T",
                    help="step limit of an edge episode (100)")
     p.add_argument("--n-envs", type=int, default=None, metavar="N",
@@ -83,6 +87,9 @@ def register(sub: Any) -> None:
                    help="the run directory (default runs/APPROACH-ENV-seedS)")
     p.add_argument("--resume", metavar="DIR", default=None,
                    help="continue the run in DIR with its own settings")
+    p.add_argument("--tensorboard", metavar="DIR", default=None,
+                   help="log each edge's PPO training with stable-baselines3's TensorBoard "
+                        "logger to DIR/RUN/NN-SRC--DST (RUN: the run directory's name)")
     p.add_argument("--no-progress", action="store_true", help="draw no progress bar")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_run)
@@ -101,7 +108,7 @@ def _run(args: argparse.Namespace) -> int:
         directory = Path(args.resume)
         from lgts.rl.run import TrainingRun
 
-        run = TrainingRun.open(directory)
+        run = TrainingRun.open(directory, tensorboard=_tensorboard(args, directory))
     else:
         run, directory = _create(args)
     try:
@@ -119,6 +126,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _create(args: argparse.Namespace) -> tuple[Any, Path]:
+    from lgts.cli._common import warn_graph
     from lgts.errors import InputError
     from lgts.rl.rundir import DEFAULT_BUDGET, RunConfig, load_graph
 
@@ -130,6 +138,7 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
 
     lgts.envs.make(args.env).close()  # an unknown id fails here, with did-you-mean
     graph, approach = load_graph(args.graph, args.domain)
+    warn_graph(graph)
     approach = args.approach or approach
     settings: dict[str, Any] = {
         "env": args.env, "graph": args.graph, "approach": approach, "domain": args.domain,
@@ -148,7 +157,14 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
     directory = Path(args.out) if args.out else Path("runs") / default_run_name(config)
     from lgts.rl.run import TrainingRun
 
-    return TrainingRun.create(directory, config, graph), directory
+    return TrainingRun.create(directory, config, graph,
+                              tensorboard=_tensorboard(args, directory)), directory
+
+
+def _tensorboard(args: argparse.Namespace, directory: Path) -> Path | None:
+    if args.tensorboard is None:
+        return None
+    return Path(args.tensorboard) / (directory.resolve().name or "run")
 
 
 def default_run_name(config: Any) -> str:
@@ -200,6 +216,9 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
     k = run.config.eval_episodes
     if data["converged"] and k:
         lines.append(f"success rate (chained, {k} episodes): {data['success_rate']:.3f}")
+        if data.get("spec_success_rate") is not None:
+            lines.append(f"spec success rate (oracle accepts the trace): "
+                         f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")

@@ -45,9 +45,10 @@ import numpy as np
 from lgts.curriculum import Teacher, result_dict
 from lgts.curriculum.edges import edge_name
 from lgts.envs.edge_task import Edge
-from lgts.errors import InputError
+from lgts.errors import InputError, LgtsError
 from lgts.graphs.subgoal import SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
+from lgts.logic.formula import Formula
 from lgts.rl.evaluate import DEFAULT_EPISODES, ChainEvaluation, evaluate_chain
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
@@ -98,10 +99,14 @@ class TrainingRun:
         directory: the run directory.
         config: the settings.
         graph: the sub-goal graph.
+        tensorboard: a folder for stable-baselines3's TensorBoard logs, one sub-folder
+            (TensorBoard run) per edge; not a setting of the run, so a resumed run may
+            log elsewhere or not at all.
     """
 
     def __init__(self, directory: str | os.PathLike[str], config: RunConfig,
-                 graph: SubgoalGraph) -> None:
+                 graph: SubgoalGraph, *,
+                 tensorboard: str | os.PathLike[str] | None = None) -> None:
         import lgts.envs
 
         self.directory = Path(directory)
@@ -116,6 +121,7 @@ class TrainingRun:
             self.make_env, graph, n_envs=config.n_envs, horizon=config.horizon,
             window=config.window, seed=int(student_seed.generate_state(1)[0] % 2**31),
             ppo_kwargs=config.ppo_kwargs, checkpoint_dir=self.directory / CHECKPOINT_DIR,
+            tensorboard_dir=tensorboard,
         )
         self.teacher: Teacher | None = None
         self.wall_s = 0.0
@@ -125,13 +131,15 @@ class TrainingRun:
     # -- building --------------------------------------------------------------------
     @classmethod
     def create(cls, directory: str | os.PathLike[str], config: RunConfig,
-               graph: SubgoalGraph | None = None) -> TrainingRun:
+               graph: SubgoalGraph | None = None, *,
+               tensorboard: str | os.PathLike[str] | None = None) -> TrainingRun:
         """Start a new run in ``directory`` (which must be empty or absent).
 
         Args:
             directory: the run directory.
             config: the settings.
             graph: the sub-goal graph; read from ``config.graph`` when None.
+            tensorboard: where the edges' TensorBoard logs go (None: nowhere).
 
         Raises:
             InputError: the directory is not empty, or a setting is bad.
@@ -143,7 +151,7 @@ class TrainingRun:
         if graph is None:
             graph, _ = load_graph(config.graph, config.domain)
         configure_torch(config.threads)
-        run = cls(directory, config, graph)
+        run = cls(directory, config, graph, tensorboard=tensorboard)
         run._check_atoms()
         run.sessions = 1
         run.teacher = Teacher(graph, run.student, config.teacher_settings(),
@@ -155,8 +163,13 @@ class TrainingRun:
         return run
 
     @classmethod
-    def open(cls, directory: str | os.PathLike[str]) -> TrainingRun:
+    def open(cls, directory: str | os.PathLike[str], *,
+             tensorboard: str | os.PathLike[str] | None = None) -> TrainingRun:
         """Open the run in ``directory`` where its last checkpoint left it.
+
+        Args:
+            directory: the run directory.
+            tensorboard: where the edges' TensorBoard logs go (None: nowhere).
 
         Raises:
             InputError: ``directory`` holds no run (no ``run.json``).
@@ -164,7 +177,7 @@ class TrainingRun:
         directory = Path(directory)
         config, graph = read_run(directory)
         configure_torch(config.threads)
-        run = cls(directory, config, graph)
+        run = cls(directory, config, graph, tensorboard=tensorboard)
         state_path = directory / CHECKPOINT_DIR / STATE_FILE
         if state_path.is_file():
             state = read_json(state_path)
@@ -258,18 +271,22 @@ class TrainingRun:
             self.student.save_policy(edge, folder / policy_file(self._index(edge), edge))
         evaluation: ChainEvaluation | None = None
         rate: float | None = None
+        spec_rate: float | None = None
         if result.converged and self.config.eval_episodes > 0:
             policies = {edge: EdgePolicy(self.student.model(edge),
                                          deterministic=self.config.eval_deterministic)
                         for edge in result.chain_edges}
             evaluation = evaluate_chain(self.make_env, self.graph, result.chain, policies,
                                         episodes=self.config.eval_episodes,
-                                        horizon=self.config.horizon, seed=self.eval_seed)
+                                        horizon=self.config.horizon, seed=self.eval_seed,
+                                        spec=oracle_spec(self.config))
             rate = evaluation.success_rate
+            spec_rate = evaluation.spec_success_rate
         elif not result.converged:
             rate = 0.0
         data = result_dict(result, approach=self.config.approach, env=self.config.env,
-                           graph=self.config.graph, seed=self.config.seed, success_rate=rate)
+                           graph=self.config.graph, seed=self.config.seed, success_rate=rate,
+                           spec_success_rate=spec_rate)
         write_json(self.directory / RESULT_FILE, data)
         chain = self.student.chain_stats()
         write_json(self.directory / STATS_FILE, {
@@ -282,7 +299,8 @@ class TrainingRun:
             "edges": [
                 {"src": e[0], "dst": e[1], "episodes": self.student.episodes(e)[0],
                  "successes": self.student.episodes(e)[1],
-                 "chain_attempts": chain[e][0], "chain_failures": chain[e][1]}
+                 "chain_attempts": chain[e][0], "chain_failures": chain[e][1],
+                 "chain_aborts": chain[e][2]}
                 for e in self.student.learners
             ],
             "evaluation": None if evaluation is None else evaluation.to_dict(),
@@ -334,6 +352,20 @@ class TrainingRun:
         if unknown:
             warnings.warn(f"{self.config.env} never reports the atoms {unknown} that the graph "
                           f"uses; edges that need them cannot succeed", stacklevel=3)
+
+
+def oracle_spec(config: RunConfig) -> Formula | None:
+    """The oracle spec of a run's task, None when there is none.
+
+    The spec graph's own formula, else the ``oracle.ltlf`` of the run's domain; None
+    also when the graph file is gone.
+    """
+    from lgts.loading import load_graph as load
+
+    try:
+        return load(config.graph, config.domain).oracle()
+    except (OSError, LgtsError):
+        return None
 
 
 def evaluate_run(
@@ -393,8 +425,9 @@ def evaluate_run(
     k = episodes if episodes is not None else (config.eval_episodes or DEFAULT_EPISODES)
     make_env = functools.partial(lgts.envs.make, config.env, **dict(config.env_kwargs))
     evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
-                                horizon=config.horizon, seed=seed)
+                                horizon=config.horizon, seed=seed, spec=oracle_spec(config))
     result["success_rate"] = evaluation.success_rate
+    result["spec_success_rate"] = evaluation.spec_success_rate
     if write:
         write_json(result_path, result)
         stats_path = directory / STATS_FILE

@@ -16,7 +16,7 @@ OUT, K2 = "At(OutsideRoom)", "Holding(Key_2)"
 PATHS = [[OUT, "!Holding(Key_1)", "!Unlocked(Door)", K2]]
 SMALL_PPO = {"n_steps": 32, "batch_size": 64, "n_epochs": 2}
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "chain", "edges"}
+          "spec_success_rate", "chain", "edges"}
 
 
 @pytest.fixture
@@ -63,7 +63,7 @@ def test_a_run_learns_chains_evaluates_and_lays_out_its_directory(llm_json, tmp_
     assert data["interactions"] == sum(e["interactions"] for e in data["edges"])
     assert data["interactions"] == run.student.counter.count
     # chaining steps are counted: the third edge's resets run two chained edges
-    chain_attempts, _ = run.student.chain_stats()[("!Unlocked(Door)", K2)]
+    chain_attempts, _, _ = run.student.chain_stats()[("!Unlocked(Door)", K2)]
     assert chain_attempts > 0
     assert not data["converged"] and data["chain"] == [] and data["success_rate"] == 0.0
     assert edges[("!Unlocked(Door)", K2)]["status"] == "active"
