@@ -43,18 +43,18 @@ from typing import Any
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-from minigrid.minigrid_env import MiniGridEnv  # noqa: E402
-from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm  # noqa: E402
-from stable_baselines3.common.policies import ActorCriticPolicy  # noqa: E402
+from minigrid.minigrid_env import MiniGridEnv
+from stable_baselines3 import PPO
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.policies import ActorCriticPolicy
 
-import lgts.envs  # noqa: E402
-from lgts.envs.doorkey import FullyObservedMiniGridEnv  # noqa: E402
-from lgts.graphs.monitor import EdgeMonitor  # noqa: E402
-from lgts.resources import specs_dir  # noqa: E402
-from lgts.rl.run import TrainingRun  # noqa: E402
-from lgts.rl.rundir import RunConfig  # noqa: E402
-from lgts.rl.student import EdgePolicy  # noqa: E402
+import lgts.envs
+from lgts.envs.doorkey import FullyObservedMiniGridEnv
+from lgts.graphs.monitor import EdgeMonitor
+from lgts.resources import specs_dir
+from lgts.rl.run import TrainingRun
+from lgts.rl.rundir import RunConfig
+from lgts.rl.student import EdgePolicy
 
 ENV = "env step/reset"
 LABEL = "labelling"

@@ -126,7 +126,7 @@ def run_job(
                            converged=bool(data["converged"]))
     except KeyboardInterrupt:
         raise
-    except Exception as err:  # noqa: BLE001 - a failed job is recorded, the sweep goes on
+    except Exception as err:
         message = str(err).strip().splitlines()[0] if str(err).strip() else ""
         outcome["error"] = f"{type(err).__name__}: {message}" if message else type(err).__name__
         outcome["traceback"] = "".join(traceback.format_exception(err))

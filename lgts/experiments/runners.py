@@ -86,7 +86,7 @@ class PoolRunner:
             job_id = self._futures.pop(future)
             try:
                 outcomes.append(future.result())
-            except Exception as err:  # noqa: BLE001 - a worker died: record it, go on
+            except Exception as err:
                 outcomes.append({"id": job_id, "status": "failed", "interactions": 0,
                                  "converged": False, "wall_s": 0.0,
                                  "error": f"worker process failed: {type(err).__name__}: {err}",
@@ -95,7 +95,7 @@ class PoolRunner:
         while True:
             try:
                 updates.append(self._queue.get_nowait())
-            except Exception:  # noqa: BLE001 - queue.Empty, or a closed queue
+            except Exception:
                 break
         return outcomes, updates
 
@@ -184,7 +184,7 @@ class RayRunner:
             job, directory, started = self._pending.pop(ref)
             try:
                 outcome, blob, tb_blob = ray.get(ref)
-            except Exception as err:  # noqa: BLE001 - the task or its node died
+            except Exception as err:
                 outcome, blob, tb_blob = ({"id": job["id"], "status": "failed",
                                            "interactions": 0, "converged": False,
                                            "error": f"Ray task failed: {type(err).__name__}: "

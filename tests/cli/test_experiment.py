@@ -11,7 +11,7 @@ from lgts import cli as lgts_cli
 from lgts.io import read_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
-from sweep_helpers import write_sweep  # noqa: E402
+from sweep_helpers import write_sweep
 
 
 def run(capsys, *args):
