@@ -136,7 +136,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"{name}: interrupted", file=sys.stderr)
         return 130
-    except Exception as err:  # noqa: BLE001 - the last-resort handler of the CLI
+    except Exception as err:
         if args.debug and not isinstance(err, LgtsError):
             traceback.print_exc()
         _quiet_stdout()

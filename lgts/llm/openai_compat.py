@@ -61,7 +61,7 @@ _REDIRECT_STATUS = frozenset({301, 302, 303, 307, 308})
 class _NoRedirect(urllib.request.HTTPRedirectHandler):
     """Follow no redirect: urllib raises the 3xx as an HTTPError instead."""
 
-    def redirect_request(self, req, fp, code, msg, headers, newurl):  # noqa: D102, ANN001
+    def redirect_request(self, req, fp, code, msg, headers, newurl):
         return None
 
 
@@ -289,7 +289,7 @@ class OpenAIBackend:
                 except OSError:  # the body broke off
                     err.lgts_detail = b""  # type: ignore[attr-defined]
                 box["error"] = err
-            except BaseException as err:  # noqa: BLE001 - handed to the caller
+            except BaseException as err:
                 box["error"] = err
 
         worker = threading.Thread(target=work, name="lgts-openai-request", daemon=True)
@@ -300,7 +300,7 @@ class OpenAIBackend:
             if response is not None:
                 try:
                     response.close()
-                except Exception:  # noqa: BLE001 - closing is a courtesy here
+                except Exception:
                     pass
             raise _Deadline
         if "error" in box:

@@ -90,8 +90,8 @@ def unpickle(data: bytes, path: Path, what: str) -> Any:
     import pickle
 
     try:
-        return pickle.loads(data)  # noqa: S301 - checked against the checkpoint's digest
-    except Exception as err:  # noqa: BLE001 - garbage may raise anything
+        return pickle.loads(data)
+    except Exception as err:
         raise DamagedRunFile(f"{path}: damaged {what} ({type(err).__name__}: "
                              f"{' '.join(str(err).split())[:200]})") from None
 
@@ -127,7 +127,7 @@ def acquire(directory: str | os.PathLike[str]) -> IO[str] | None:
     path = Path(directory) / LOCK_FILE
     for _ in range(5):
         try:
-            handle = open(path, "a+", encoding="utf-8")  # noqa: SIM115 - held past here
+            handle = open(path, "a+", encoding="utf-8")
         except OSError as err:
             raise InputError(f"{path}: cannot create the run's lock: "
                              f"{err.strerror or err}") from None
