@@ -268,8 +268,13 @@ def success_curve(run: Run) -> list[tuple[int, float]]:
     edges, start, goal = _graph_edges(run)
     latest: dict[tuple[str, str], float] = {}
     points = [(0, 0.0)]
+    whole = (start, goal)
     for row in run.curves:
-        latest[(row["src"], row["dst"])] = float(row["success_rate"])
+        edge = (row["src"], row["dst"])
+        if edge == whole and edge not in edges:  # a single policy's pseudo-edge
+            points.append((int(row["interactions"]), float(row["success_rate"])))
+            continue
+        latest[edge] = float(row["success_rate"])
         points.append((int(row["interactions"]), _best_chain(edges, start, goal, latest)))
     return points
 

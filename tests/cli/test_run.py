@@ -223,7 +223,5 @@ def test_building_the_parser_loads_no_heavy_module():
 
 
 def test_version(capsys):
-    with pytest.raises(SystemExit) as exit_:
-        main("--version")
-    assert exit_.value.code == 0
+    assert main("--version") == 0
     assert capsys.readouterr().out.strip() == f"lgts {lgts.__version__}"

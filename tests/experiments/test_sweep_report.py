@@ -133,3 +133,16 @@ def test_report_imports_no_torch(runs):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
+
+
+def test_a_single_policy_run_curve_is_its_own_success():
+    from pathlib import Path
+
+    from lgts.experiments.aggregate import Run, success_curve
+
+    graph = {"nodes": [{"name": "s"}, {"name": "k"}, {"name": "g"}], "start": "s", "goal": "g",
+             "edges": [{"src": "s", "dst": "k"}, {"src": "k", "dst": "g"}]}
+    rows = [{"interactions": 10, "src": "s", "dst": "g", "success_rate": 0.3},
+            {"interactions": 20, "src": "s", "dst": "g", "success_rate": 0.9}]
+    run = Run(Path("."), "x", "agrs", "oracle", "oracle", 0, {}, curves=rows, graph=graph)
+    assert success_curve(run) == [(0, 0.0), (10, 0.3), (20, 0.9)]
