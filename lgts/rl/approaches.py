@@ -79,7 +79,6 @@ from lgts.rl.rundir import (
     STATE_FILE,
     STATS_FILE,
     RunConfig,
-    load_graph,
     policy_file,
     read_run,
 )
@@ -225,15 +224,9 @@ class PolicyRun:
         """
         from dataclasses import replace
 
-        from lgts.rl.run import configure_torch
+        from lgts.rl.run import prepare_new_run
 
-        directory = Path(directory)
-        if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
-            raise InputError(f"{directory}: the run directory is not empty; continue the run "
-                             "in it with --resume, or choose another directory")
-        if graph is None:
-            graph, _ = load_graph(config.graph, config.domain)
-        configure_torch(config.threads)
+        directory, graph = prepare_new_run(directory, config, graph)
         if config.full_horizon is None:
             import lgts.envs
 

@@ -129,7 +129,7 @@ def evaluate_chain(
     rng = np.random.default_rng(seed)
     counter = InteractionCounter()
     successes = 0
-    spec_successes = None if oracle is None else 0
+    spec_successes = 0
     failures: dict[str, int] = {}
     deterministic = all(getattr(policies[e], "deterministic", False) for e in path)
     for episode in range(episodes):
@@ -138,7 +138,7 @@ def evaluate_chain(
         run = run_chain(env, path, policies, monitors, observation, info, horizon=horizon,
                         rng=rng, counter=counter, trace=trace)
         if oracle is not None and trace is not None and oracle.accepts(trace):
-            spec_successes = (spec_successes or 0) + 1  # it is an int here
+            spec_successes += 1
         if run.success:
             successes += 1
         else:
@@ -146,4 +146,4 @@ def evaluate_chain(
             key = f"{run.failed_edge[0]} -> {run.failed_edge[1]}: {run.outcome}"
             failures[key] = failures.get(key, 0) + 1
     return ChainEvaluation(episodes, successes, counter.count, failures, seed, deterministic,
-                           spec_successes)
+                           None if oracle is None else spec_successes)

@@ -96,6 +96,23 @@ def configure_torch(threads: int | None) -> None:
     torch.use_deterministic_algorithms(True, warn_only=True)
 
 
+def prepare_new_run(directory: str | os.PathLike[str], config: RunConfig,
+                    graph: SubgoalGraph | None) -> tuple[Path, SubgoalGraph]:
+    """What every new run does first: check the directory, read the graph, set up torch.
+
+    Raises:
+        InputError: ``directory`` exists and is not an empty directory.
+    """
+    directory = Path(directory)
+    if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
+        raise InputError(f"{directory}: the run directory is not empty; continue the run "
+                         "in it with --resume, or choose another directory")
+    if graph is None:
+        graph, _ = load_graph(config.graph, config.domain)
+    configure_torch(config.threads)
+    return directory, graph
+
+
 class TrainingRun:
     """A teacher-student training run kept in a directory (see the module docstring).
 
@@ -156,13 +173,7 @@ class TrainingRun:
         Raises:
             InputError: the directory is not empty, or a setting is bad.
         """
-        directory = Path(directory)
-        if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
-            raise InputError(f"{directory}: the run directory is not empty; continue the run "
-                             "in it with --resume, or choose another directory")
-        if graph is None:
-            graph, _ = load_graph(config.graph, config.domain)
-        configure_torch(config.threads)
+        directory, graph = prepare_new_run(directory, config, graph)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         run._check_atoms()
         run.sessions = 1
