@@ -10,7 +10,8 @@ the time of any other bucket's function it calls, so the rows add up to the tota
   included;
 - ``labelling``: the domain's ``propositions()`` (``lgts/envs/labelling.py`` reads it
   after every step and reset);
-- ``edge monitors``: ``EdgeMonitor.step`` (the trained edge's and the chain's);
+- ``edge monitors``: ``EdgeMonitor.step`` (the trained edge's and the chain's; the method
+  is :class:`~lgts.graphs.monitor.TaskMonitor`'s, timed there);
 - ``chain forward``: ``EdgePolicy.__call__``, the learned policies that drive a reset to
   the edge's source (``run_chain``); their environment steps count as ``env step``;
 - ``rollout policy forward``: the learning policy's ``forward`` while collecting rollouts;
@@ -50,7 +51,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy
 
 import lgts.envs
 from lgts.envs.doorkey import FullyObservedMiniGridEnv
-from lgts.graphs.monitor import EdgeMonitor
+from lgts.graphs.monitor import TaskMonitor
 from lgts.resources import specs_dir
 from lgts.rl.run import TrainingRun
 from lgts.rl.rundir import RunConfig
@@ -126,7 +127,7 @@ def instrument(timer: BucketTimer, env_class: type) -> None:
         if "propositions" in owner.__dict__:
             timer.wrap(owner, "propositions", LABEL)
             break
-    timer.wrap(EdgeMonitor, "step", MONITOR)
+    timer.wrap(TaskMonitor, "step", MONITOR)  # EdgeMonitor inherits it
     timer.wrap(EdgePolicy, "__call__", CHAIN)
     timer.wrap(ActorCriticPolicy, "forward", FORWARD)
     timer.wrap(OnPolicyAlgorithm, "collect_rollouts", ROLLOUT)

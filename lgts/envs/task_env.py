@@ -2,7 +2,7 @@
 
 :class:`TaskEnv` wraps a labelled environment (``info["propositions"]`` on every reset
 and step) and a list of :class:`Task` s, each judged by a monitor built from a formula
-(:class:`~lgts.graphs.monitor.Monitor`, or an edge's
+(:class:`~lgts.graphs.monitor.TaskMonitor`, or an edge's
 :class:`~lgts.graphs.monitor.EdgeMonitor`). Every episode starts from the wrapped
 environment's own reset (no chaining) and plays the task chosen by :meth:`TaskEnv.set_task`
 when it started; the label of the reset state is not read, as for the edge tasks.
@@ -47,19 +47,15 @@ from lgts.envs.edge_task import InteractionCounter, TaskEnvBase
 from lgts.envs.labelling import PROPOSITIONS
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.monitor import (
-    ACCEPT,
-    AVOID,
     ENDED,
-    SIBLING,
     SUCCESS,
     TIMEOUT,
     EdgeMonitor,
-    Monitor,
+    TaskMonitor,
 )
 from lgts.graphs.shaping import GraphShaping
 from lgts.graphs.subgoal import SubgoalGraph, edge_name
 from lgts.logic import formula as F
-from lgts.logic.semantics import evaluate
 from lgts.names import TSCL_TASK_SETS, TsclTaskSet
 from lgts.validate import check_int
 
@@ -68,12 +64,12 @@ __all__ = ["TSCL_TASK_SETS", "FormulaMonitor", "Task", "TaskEnv", "edge_tasks",
 
 
 
-class FormulaMonitor:
+class FormulaMonitor(TaskMonitor):
     """A task judged by the DFA of a formula: the same interface as an ``EdgeMonitor``.
 
     :meth:`step` returns ``success`` once the DFA accepts, ``avoid`` (the letter
     satisfies ``avoid``) or ``sibling`` (any other rejection) once it cannot accept any
-    more, else None.
+    more, else None (:class:`~lgts.graphs.monitor.TaskMonitor`).
 
     Args:
         formula: the task.
@@ -81,29 +77,7 @@ class FormulaMonitor:
     """
 
     def __init__(self, formula: F.Formula, avoid: F.Formula = F.FALSE) -> None:
-        self.task = formula
-        self.avoid = avoid
-        self.monitor = Monitor(formula)
-        self.state = self.monitor.initial
-
-    @property
-    def empty(self) -> bool:
-        """Whether the task accepts no trace."""
-        return self.monitor.empty
-
-    def reset(self) -> None:
-        """Start a new episode."""
-        self.state = self.monitor.initial
-
-    def step(self, letter: frozenset[str]) -> str | None:
-        """Read one letter; the outcome once decided, else None."""
-        self.state = state = self.monitor.step(self.state, letter)
-        verdict = self.monitor.verdict(state)
-        if verdict is None:
-            return None
-        if verdict == ACCEPT:
-            return SUCCESS
-        return AVOID if evaluate(self.avoid, letter) else SIBLING
+        super().__init__(formula, avoid)
 
 
 @dataclass

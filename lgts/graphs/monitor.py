@@ -9,9 +9,10 @@ task:
   (the prefix is accepted), ``reject`` (no extension is: a dead state) or None (not
   decided yet). Successors are cached per state and letter, so after the first few
   episodes a step is one dictionary lookup.
-- :class:`EdgeMonitor` is the monitor of one edge task. An edge episode ends at the
+- :class:`TaskMonitor` is the monitor of one task formula. An episode ends at the
   first decided prefix: :data:`SUCCESS` on ``accept``, :data:`AVOID` or
   :data:`SIBLING` on ``reject`` (which of the two, by the letter that decided it).
+- :class:`EdgeMonitor` is the task monitor of one edge task.
 
 The label of the state an episode starts in is not read: an edge episode starts in its
 source's state, reached by the environment's reset or by the chained policies.
@@ -35,7 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ACCEPT", "AVOID", "ENDED", "EdgeMonitor", "Monitor", "OUTCOMES", "REJECT", "SIBLING",
-    "SUCCESS", "TIMEOUT", "check_edge",
+    "SUCCESS", "TIMEOUT", "TaskMonitor", "check_edge",
 ]
 
 #: Verdicts of a prefix.
@@ -145,45 +146,39 @@ class Monitor:
         self._compile()
 
 
-class EdgeMonitor:
-    """The monitor of the edge task ``src -> dst`` of a sub-goal graph.
+class TaskMonitor:
+    """The monitor of one task formula: an episode's outcome once its DFA has decided.
 
     Stateful: :meth:`reset` at the start of an episode, :meth:`step` on every letter
-    after that; :meth:`step` returns the episode's outcome once the edge task's DFA has
-    decided (:data:`SUCCESS`, :data:`AVOID` or :data:`SIBLING`), else None.
+    after that; :meth:`step` returns :data:`SUCCESS` once the DFA accepts, :data:`AVOID`
+    (the deciding letter satisfies ``avoid``) or :data:`SIBLING` (any other rejection)
+    once it cannot accept any more, else None.
 
     Args:
-        graph: the sub-goal graph.
-        edge: the edge ``(src, dst)``.
-
-    Raises:
-        UnknownNameError: ``edge`` is not an edge of ``graph``.
+        task: the task formula.
+        avoid: the avoid condition (to name a rejection).
 
     Examples:
-        >>> from lgts.graphs import SubgoalGraph
-        >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]], avoid="lava")
-        >>> m = EdgeMonitor(g, ("s", "a"))
-        >>> str(m.task)
-        'F a & G !b & G !lava'
+        >>> from lgts.logic import parse
+        >>> m = TaskMonitor(parse("F goal & G !lava"), parse("lava"))
         >>> outcomes = []
-        >>> for x in ({"a"}, {"b"}, {"a", "lava"}, set()):
+        >>> for x in ({"goal"}, {"lava"}, set()):
         ...     m.reset()
         ...     outcomes.append(m.step(frozenset(x)))
         >>> outcomes
-        ['success', 'sibling', 'avoid', None]
+        ['success', 'avoid', None]
     """
 
-    def __init__(self, graph: SubgoalGraph, edge: Edge) -> None:
-        self.edge = graph.check_edge(edge)
-        self.task: F.Formula = graph.edge_task(*self.edge)
-        self.avoid: F.Formula = graph.avoid
-        self.monitor = Monitor(self.task)
+    def __init__(self, task: F.Formula, avoid: F.Formula = F.FALSE) -> None:
+        self.task = task
+        self.avoid = avoid
+        self.monitor = Monitor(task)
         self.state = self.monitor.initial
         self._avoid_cache: dict[frozenset[str], bool] = {}
 
     @property
     def empty(self) -> bool:
-        """Whether the edge task is unsatisfiable (its automaton accepts nothing)."""
+        """Whether the task is unsatisfiable (its automaton accepts nothing)."""
         return self.monitor.empty
 
     def reset(self) -> None:
@@ -208,6 +203,42 @@ class EdgeMonitor:
         state = dict(self.__dict__)
         state["_avoid_cache"] = {}
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.__dict__.setdefault("_avoid_cache", {})  # pickled before the cache existed
+
+
+class EdgeMonitor(TaskMonitor):
+    """The monitor of the edge task ``src -> dst`` of a sub-goal graph.
+
+    A :class:`TaskMonitor` of the edge's reach-avoid formula
+    (:meth:`SubgoalGraph.edge_task`), with the graph's avoid condition naming a rejection.
+
+    Args:
+        graph: the sub-goal graph.
+        edge: the edge ``(src, dst)``.
+
+    Raises:
+        UnknownNameError: ``edge`` is not an edge of ``graph``.
+
+    Examples:
+        >>> from lgts.graphs import SubgoalGraph
+        >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "g"]], avoid="lava")
+        >>> m = EdgeMonitor(g, ("s", "a"))
+        >>> str(m.task)
+        'F a & G !b & G !lava'
+        >>> outcomes = []
+        >>> for x in ({"a"}, {"b"}, {"a", "lava"}, set()):
+        ...     m.reset()
+        ...     outcomes.append(m.step(frozenset(x)))
+        >>> outcomes
+        ['success', 'sibling', 'avoid', None]
+    """
+
+    def __init__(self, graph: SubgoalGraph, edge: Edge) -> None:
+        self.edge = graph.check_edge(edge)
+        super().__init__(graph.edge_task(*self.edge), graph.avoid)
 
 
 def check_edge(graph: SubgoalGraph, edge: Any) -> Edge:

@@ -10,7 +10,7 @@ import pytest
 from lgts.automata import to_dfa
 from lgts.graphs import SubgoalGraph
 from lgts.graphs.boolean import implies
-from lgts.graphs.monitor import AVOID, SIBLING, SUCCESS, EdgeMonitor, Monitor
+from lgts.graphs.monitor import AVOID, SIBLING, SUCCESS, EdgeMonitor, Monitor, TaskMonitor
 from lgts.loading import load_graph
 from lgts.logic import formula as F
 from lgts.logic import parse
@@ -182,3 +182,21 @@ def test_monitors_pickle_and_cache_letters():
     assert pickle.loads(pickle.dumps(spec)).accepts([{"a"}])
     with pytest.raises(TypeError, match="cannot be pickled"):
         pickle.dumps(Monitor(to_dfa(parse("F a"))))
+
+
+def test_a_task_monitor_names_its_rejections_and_pickles_without_its_cache():
+    monitor = TaskMonitor(parse("F goal & G !lava"), parse("lava"))
+    assert [monitor.step(frozenset(x)) for x in ({"a"}, {"lava"})] == [None, AVOID]
+    assert monitor._avoid_cache  # the letter that decided is cached
+    state = monitor.__getstate__()
+    assert state["_avoid_cache"] == {}
+    del state["_avoid_cache"]  # as pickled before the monitors shared the cache
+    again = TaskMonitor.__new__(TaskMonitor)
+    again.__setstate__(state)
+    again.reset()
+    assert again.step(frozenset({"lava"})) == AVOID and again._avoid_cache
+    again.reset()
+    assert again.step(frozenset({"goal"})) == SUCCESS
+    rejected = TaskMonitor(parse("F goal & G !b"))  # avoid FALSE: every rejection a sibling
+    assert rejected.step(frozenset({"b"})) == SIBLING
+    assert TaskMonitor(parse("F a & G !a")).empty
