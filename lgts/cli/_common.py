@@ -54,7 +54,7 @@ def warn_graph(graph: SubgoalGraph, *, notes: bool = False, file: TextIO | None 
     return len(empty)
 
 
-def add_teacher_options(p: argparse.ArgumentParser, *, default: str | None,
+def add_teacher_options(p: argparse._ActionsContainer, *, default: str | None,
                         note: str = "") -> None:
     """Add ``--teacher`` and ``--teacher-set`` (``lgts simulate``, ``lgts train``).
 
@@ -62,7 +62,7 @@ def add_teacher_options(p: argparse.ArgumentParser, *, default: str | None,
     name gets the nearest one (:func:`lgts.curriculum.strategies.make_strategy`).
 
     Args:
-        p: the sub-command's parser.
+        p: the sub-command's parser, or one of its argument groups.
         default: the default strategy (None: the run's own default).
         note: appended to the help of ``--teacher``.
     """
@@ -77,12 +77,12 @@ def add_teacher_options(p: argparse.ArgumentParser, *, default: str | None,
                         "robust), q_init (zero, max or a number), ...")
 
 
-def add_run_options(p: argparse.ArgumentParser, *, out: str, budget: str,
+def add_run_options(p: argparse._ActionsContainer, *, out: str, budget: str,
                     progress: str) -> None:
     """Add ``--out``, ``--budget`` and ``--no-progress`` (``train``, ``run``, ``experiment``).
 
     Args:
-        p: the sub-command's parser.
+        p: the sub-command's parser, or one of its argument groups.
         out: the help of ``--out DIR`` (what the folder holds, its default).
         budget: the help of ``--budget N`` (an integer >= 0).
         progress: the help of ``--no-progress``.

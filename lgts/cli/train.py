@@ -48,70 +48,80 @@ def register(sub: Any) -> None:
                "130 interrupted (continue with --resume DIR).",
     )
     p.defaults_from = "lgts.rl.rundir:RunConfig"  # --help shows the settings' defaults
-    p.add_argument("--env", metavar="ENV_ID", default=None,
+    from lgts.cli._common import add_run_options, add_teacher_options, seed_option
+
+    g = p.add_argument_group("graph and environment")
+    g.add_argument("--env", metavar="ENV_ID", default=None,
                    help="the environment, e.g. LgTS-DoorKey-v0")
-    p.add_argument("--env-kwargs", metavar="KEY=VALUE", nargs="+", action="extend",
+    g.add_argument("--env-kwargs", metavar="KEY=VALUE", nargs="+", action="extend",
                    default=None, help="environment keywords, e.g. size=7 (values read as "
                                       "JSON when they parse, else as strings)")
-    p.add_argument("--graph", metavar="llm.json|SPEC.ltlf", default=None,
+    g.add_argument("--graph", metavar="llm.json|SPEC.ltlf", default=None,
                    help="an LLM proposal (LgTS) or an LTLf spec (AgTS: its oracle graph)")
-    p.add_argument("--domain", metavar="DOMAIN", default=None,
+    g.add_argument("--domain", metavar="DOMAIN", default=None,
                    help="the domain used to read GRAPH (default: the llm.json's 'domain' "
                         "key, or the domain.toml next to the spec)")
-    p.add_argument("--approach", choices=APPROACHES, default=None,
+    g.add_argument("--horizon", type=int, default=None, metavar="T",
+                   help="step limit of an edge episode")
+
+    g = p.add_argument_group("approach")
+    g.add_argument("--approach", choices=APPROACHES, default=None,
                    help="lgts or agts: the teacher over GRAPH's edges (default: lgts for an "
                         "llm.json, agts for a spec); the baselines, one policy for the whole "
                         "task: lfs (from scratch), tscl (teacher-student curriculum over the "
                         "oracle graph's edges), agrs / lgrs (reward shaping from the oracle "
                         "graph of a spec / the LLM graph of an llm.json)")
-    from lgts.cli._common import add_run_options, add_teacher_options, seed_option
-
-    add_teacher_options(p, default=None, note=" (the default of tscl)")
-
-    p.add_argument("--seed", type=seed_option(), default=None, metavar="S",
-                   help="the run's seed")
-    p.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
-                   help="interactions the teacher asks for per step; PPO spends "
-                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
-    p.add_argument("--horizon", type=int, default=None, metavar="T",
-                   help="step limit of an edge episode")
-    p.add_argument("--n-envs", type=int, default=None, metavar="N",
-                   help="environment copies per edge")
-    p.add_argument("--window", type=int, default=None, metavar="N",
-                   help="episodes of an edge's success-rate estimate")
-    p.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
-                   help="PPO overrides, e.g. n_epochs=10 learning_rate=3e-4")
-    p.add_argument("--eval-episodes", type=int, default=None, metavar="K",
-                   help="episodes of the final chained evaluation (0: none)")
-    p.add_argument("--deterministic", action="store_true", default=None,
-                   help="evaluate with the policies' most likely actions")
-    p.add_argument("--checkpoint-every", type=int, default=None, metavar="N",
-                   help="teacher steps between checkpoints")
-    p.add_argument("--threads", type=int, default=None, metavar="N",
-                   help="torch threads (default 1)")
-    p.add_argument("--full-horizon", type=int, default=None, metavar="T",
+    g.add_argument("--full-horizon", type=int, default=None, metavar="T",
                    help="baselines: T_full, the step limit of a whole-task episode and the T "
                         "of its reward 1 - 0.9 t/T (default: the environment's own limit)")
-    p.add_argument("--shaping", choices=SHAPING_NAMES, default=None,
+    g.add_argument("--shaping", choices=SHAPING_NAMES, default=None,
                    help="agrs/lgrs: first-visit rewards growing as the graph distance to the "
                         "goal shrinks (default), or potential-based gamma*phi(q')-phi(q)")
-    p.add_argument("--shaping-scale", type=float, default=None, metavar="R",
+    g.add_argument("--shaping-scale", type=float, default=None, metavar="R",
                    help="agrs/lgrs: the shaping reward of entering the goal (1.0)")
-    p.add_argument("--observe-monitor", action="store_true", default=None,
+    g.add_argument("--observe-monitor", action="store_true", default=None,
                    help="lfs/agrs/lgrs: show the graph automaton's state to the policy as an "
                         "extra observation channel")
-    p.add_argument("--tscl-tasks", choices=TSCL_TASK_SETS, default=None,
+    g.add_argument("--tscl-tasks", choices=TSCL_TASK_SETS, default=None,
                    help="tscl: every edge of the oracle graph (default), or the appendix's "
                         "tasks (each sub-goal, then the target task)")
-    add_run_options(p, out="the run directory (default runs/APPROACH-ENV-seedS)",
+
+    g = p.add_argument_group("teacher")
+    add_teacher_options(g, default=None, note=" (the default of tscl)")
+    g.add_argument("--interactions-per-step", type=int, default=None, metavar="X",
+                   help="interactions the teacher asks for per step; PPO spends "
+                        "whole rollouts of n_steps x n_envs (1024) plus the chained steps")
+    g.add_argument("--window", type=int, default=None, metavar="N",
+                   help="episodes of an edge's success-rate estimate")
+
+    g = p.add_argument_group("PPO")
+    g.add_argument("--ppo", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
+                   help="PPO overrides, e.g. n_epochs=10 learning_rate=3e-4")
+    g.add_argument("--n-envs", type=int, default=None, metavar="N",
+                   help="environment copies per edge")
+    g.add_argument("--threads", type=int, default=None, metavar="N",
+                   help="torch threads (default 1)")
+
+    g = p.add_argument_group("evaluation")
+    g.add_argument("--eval-episodes", type=int, default=None, metavar="K",
+                   help="episodes of the final chained evaluation (0: none)")
+    g.add_argument("--deterministic", action="store_true", default=None,
+                   help="evaluate with the policies' most likely actions")
+
+    g = p.add_argument_group("run and output")
+    g.add_argument("--seed", type=seed_option(), default=None, metavar="S",
+                   help="the run's seed")
+    add_run_options(g, out="the run directory (default runs/APPROACH-ENV-seedS)",
                     budget=f"stop after N interactions (default {DEFAULT_BUDGET:,})",
                     progress="draw no progress bar")
-    p.add_argument("--resume", metavar="DIR", default=None,
+    g.add_argument("--checkpoint-every", type=int, default=None, metavar="N",
+                   help="teacher steps between checkpoints")
+    g.add_argument("--resume", metavar="DIR", default=None,
                    help="continue the run in DIR with its own settings")
-    p.add_argument("--tensorboard", metavar="DIR", default=None,
+    g.add_argument("--tensorboard", metavar="DIR", default=None,
                    help="log each edge's PPO training with stable-baselines3's TensorBoard "
                         "logger to DIR/RUN/NN-SRC--DST (RUN: the run directory's name)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    g.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_run)
 
 
