@@ -3,45 +3,27 @@
 from __future__ import annotations
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
-from pathlib import Path
 
 import pytest
 
 from lgts import cli as lgts_cli
 from lgts.io import read_json
 from lgts.resources import specs_dir
+from tests.cli.training import kill_at_first_checkpoint, small
 
-ROOT = Path(__file__).resolve().parents[2]
 OUT, K2 = "At(OutsideRoom)", "Holding(Key_2)"
 #: A first edge that the first step completes (learned after two teacher steps), then
 #: a real one (pick up Key_2) whose resets chain through the first.
 CHAINED = [[OUT, "!Holding(Key_1)", K2]]
 #: Two edges the first step completes: the run reaches the goal in a few steps.
 TRIVIAL = [[OUT, "!Holding(Key_1)", "!Unlocked(Door)"]]
-SMALL = ["--env", "LgTS-DoorKey-v0", "--env-kwargs", "size=7", "--n-envs", "4",
-         "--interactions-per-step", "128", "--ppo", "n_steps=32", "batch_size=64",
-         "n_epochs=2", "--checkpoint-every", "2", "--eval-episodes", "5", "--no-progress"]
+SMALL = small(eval_episodes=5)
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
           "spec_success_rate", "chain", "edges"}
 
 
 def main(*args):
     return lgts_cli.main([str(a) for a in args])
-
-
-@pytest.fixture
-def run_lgts(capsys):
-    def run(*args):
-        status = main(*args)
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
 
 
 def write_llm(path, paths):
@@ -125,22 +107,7 @@ def test_a_killed_run_resumes_where_its_checkpoint_left_it(run_lgts, tmp_path):
     assert status == 1, err
 
     out = tmp_path / "killed"
-    state = out / "checkpoint" / "state.json"
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen(
-        [sys.executable, "-c", "from lgts.cli import run; run()", *map(str, args), "--out",
-         str(out)], env=env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        deadline = time.monotonic() + 120
-        while not state.is_file() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert state.is_file(), proc.stderr.read().decode() if proc.poll() is not None else ""
-        proc.send_signal(signal.SIGKILL)
-    finally:
-        proc.wait()
-        proc.stderr.close()
-    assert proc.returncode == -signal.SIGKILL
-    assert not (out / "result.json").exists()  # it was killed mid-run
+    state = kill_at_first_checkpoint(args, out)
     saved = read_json(state)["teacher"]
     assert 0 < saved["interactions"] < 3000
 
@@ -208,3 +175,27 @@ def test_evaluate_refuses_what_it_cannot_evaluate(run_lgts, tmp_path):
                     "--out", tmp_path / "run")[0] == 1
     status, _, err = run_lgts("evaluate", tmp_path / "run")
     assert status == 2 and "did not reach the goal" in err
+
+
+GROUPS = {
+    "graph and environment": ["--env", "--env-kwargs", "--graph", "--domain", "--horizon"],
+    "approach": ["--approach", "--full-horizon", "--shaping", "--shaping-scale",
+                 "--observe-monitor", "--tscl-tasks"],
+    "teacher": ["--teacher", "--teacher-set", "--interactions-per-step", "--window"],
+    "PPO": ["--ppo", "--n-envs", "--threads"],
+    "evaluation": ["--eval-episodes", "--deterministic"],
+    "run and output": ["--seed", "--out", "--budget", "--no-progress", "--checkpoint-every",
+                       "--resume", "--tensorboard", "--json"],
+}
+
+
+def test_help_puts_every_option_in_a_group(run_lgts):
+    status, stdout, _ = run_lgts("train", "--help")
+    assert status == 0
+    sections = {}
+    for block in stdout.split("\n\n"):
+        title, _, body = block.partition(":\n")
+        sections[title] = [line.split()[0].rstrip(",") for line in body.splitlines()
+                           if line.startswith("  -")]
+    assert {title: sections.get(title) for title in GROUPS} == GROUPS
+    assert sections["options"] == ["-h", "--debug"]  # argparse's own and lgts' global one

@@ -2,36 +2,15 @@
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
-import time
-from pathlib import Path
-
 import pytest
 
-from lgts import cli as lgts_cli
 from lgts.io import read_json
 from lgts.resources import specs_dir
+from tests.cli.training import kill_at_first_checkpoint, small
 
-ROOT = Path(__file__).resolve().parents[2]
 ORACLE = specs_dir() / "doorkey" / "oracle.ltlf"
 LLM = specs_dir() / "doorkey" / "llm.json"
-SMALL = ["--env", "LgTS-DoorKey-v0", "--env-kwargs", "size=7", "--n-envs", "4",
-         "--interactions-per-step", "128", "--ppo", "n_steps=32", "batch_size=64",
-         "n_epochs=2", "--checkpoint-every", "2", "--eval-episodes", "3", "--no-progress",
-         "--full-horizon", "60"]
-
-
-@pytest.fixture
-def run_lgts(capsys):
-    def run(*args):
-        status = lgts_cli.main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return status, out, err
-
-    return run
+SMALL = [*small(eval_episodes=3), "--full-horizon", "60"]
 
 
 @pytest.mark.parametrize(("approach", "graph", "extra"), [
@@ -65,22 +44,7 @@ def test_a_killed_baseline_resumes_to_the_same_result(run_lgts, tmp_path):
     status, _, err = run_lgts(*args, "--out", tmp_path / "whole")
     assert status == 1, err
     out = tmp_path / "killed"
-    state = out / "checkpoint" / "state.json"
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen(
-        [sys.executable, "-c", "from lgts.cli import run; run()", *map(str, args), "--out",
-         str(out)], env=env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        deadline = time.monotonic() + 120
-        while not state.is_file() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert state.is_file(), proc.stderr.read().decode() if proc.poll() is not None else ""
-        proc.send_signal(signal.SIGKILL)
-    finally:
-        proc.wait()
-        proc.stderr.close()
-    assert proc.returncode == -signal.SIGKILL
-    assert not (out / "result.json").exists()
+    state = kill_at_first_checkpoint(args, out)
     saved = read_json(state)
     assert 0 < saved["interactions"] < 2500
     status, _, err = run_lgts("train", "--resume", out, "--no-progress")
