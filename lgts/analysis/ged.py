@@ -800,6 +800,14 @@ def search_edit(
                         f"optimal after {search.expanded} search nodes", "search")
 
 
+def _class_counts(classes: Sequence[int], of: Sequence[int]) -> dict[int, int]:
+    """How many entries of ``of`` are each of ``classes`` (every class a key, 0 included)."""
+    counts = dict.fromkeys(classes, 0)
+    for c in of:
+        counts[c] += 1
+    return counts
+
+
 class _BranchAndBound:
     """The state of :func:`search_edit`: the partial assignment and the best one found."""
 
@@ -831,12 +839,9 @@ class _BranchAndBound:
             (i for i in range(n1) if i not in self.forced_map), key=lambda i: (-degree[i], i)
         )
         self.classes = sorted(set(classes1) | set(classes2))
-        self.count1 = dict.fromkeys(self.classes, 0)
-        self.count2 = dict.fromkeys(self.classes, 0)
-        for c in classes1:
-            self.count1[c] += 1
-        for c in classes2:
-            self.count2[c] += 1
+        # the unassigned nodes of each graph per label class (for the lower bound)
+        self.count1 = _class_counts(self.classes, classes1)
+        self.count2 = _class_counts(self.classes, classes2)
         self.mapping: dict[int, int | None] = {}
         self.used: set[int] = set()
         self.best_cost = best_cost
