@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from lgts.names import GED_METHODS, GedMethod
+from lgts.validate import check_float
 
 if TYPE_CHECKING:
     import numpy as np
@@ -252,8 +253,8 @@ def _checked_problem(
     for i, k in fixed:
         if not (0 <= i < n1 and 0 <= k < n2):
             raise ValueError(f"forced pair {(i, k)} is out of range")
-    if timeout is not None and not timeout > 0:
-        raise ValueError(f"timeout must be positive, got {timeout!r}")
+    if timeout is not None:
+        check_float("timeout", timeout, low=0, low_open=True)
     if len({i for i, _ in fixed}) != len(fixed) or len({k for _, k in fixed}) != len(fixed):
         raise ValueError(f"forced pairs must be a matching; got {list(fixed)}")
     return _EditProblem(n1, pairs1, n2, pairs2, cost.tolist(), fixed, unit)
@@ -1084,8 +1085,8 @@ def graph_edit_distance(
         from lgts.errors import UnknownNameError
 
         raise UnknownNameError("method", method, METHODS)
-    if timeout is not None and not timeout > 0:
-        raise ValueError(f"timeout must be positive, got {timeout!r}")
+    if timeout is not None:
+        check_float("timeout", timeout, low=0, low_open=True)
     started = time.perf_counter()
     n1, n2 = g1.nodes, g2.nodes
     edges1, edges2, forced = index_graphs(g1, g2)

@@ -33,6 +33,7 @@ from lgts.automata.bdd import Function, manager
 from lgts.errors import InputError, UnknownNameError
 from lgts.logic import formula as F
 from lgts.logic.printer import to_string
+from lgts.validate import check_int
 
 JSON_FORMAT = "lgts.dfa/1"
 
@@ -324,9 +325,7 @@ def from_json(data: Any, *, file: str = "<json>") -> Automaton:
     atoms = _field(data, "atoms", list, file)
     if not all(isinstance(atom, str) and atom for atom in atoms):
         raise InputError(f"{file}: 'atoms' must be a list of non-empty strings, got {atoms!r}")
-    states = _field(data, "states", int, file)
-    if states < 1:
-        raise InputError(f"{file}: 'states' must be at least 1, got {states!r}")
+    states = check_int(f"{file}: 'states'", _field(data, "states", int, file), low=1)
     initial = _state(_field(data, "initial", int, file), states, file, "initial")
     accepting = [
         _state(q, states, file, f"accepting[{i}]")

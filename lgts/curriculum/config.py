@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from lgts.errors import InputError
-from lgts.validate import check_int
+from lgts.validate import check_float, check_int
 
 #: The default budget of interactions of ``lgts simulate`` and ``lgts train``: a run
 #: without one never ends when every path to the goal has an infeasible edge.
@@ -81,21 +81,14 @@ class TeacherConfig:
 
     def __post_init__(self) -> None:
         for name in ("epsilon", "alpha", "eta"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
-                raise InputError(f"TeacherConfig.{name} must be in [0, 1]; got {value!r}")
-        if not (isinstance(self.mu, (int, float)) and self.mu >= 0.0 and math.isfinite(self.mu)):
-            raise InputError(f"TeacherConfig.mu must be a finite number >= 0; got {self.mu!r}")
+            check_float(f"TeacherConfig.{name}", getattr(self, name), low=0, high=1)
+        check_float("TeacherConfig.mu", self.mu, low=0)
         check_int("TeacherConfig.interactions_per_step", self.interactions_per_step, low=1)
         if self.budget is not None:
             check_int("TeacherConfig.budget", self.budget, low=0)
-        if not (isinstance(self.ucb_c, (int, float)) and self.ucb_c >= 0.0):
-            raise InputError(f"TeacherConfig.ucb_c must be >= 0; got {self.ucb_c!r}")
-        if not (isinstance(self.thompson_discount, (int, float))
-                and 0.0 < self.thompson_discount <= 1.0):
-            raise InputError(
-                f"TeacherConfig.thompson_discount must be in (0, 1]; got {self.thompson_discount!r}"
-            )
+        check_float("TeacherConfig.ucb_c", self.ucb_c, low=0)
+        check_float("TeacherConfig.thompson_discount", self.thompson_discount, low=0, high=1,
+                    low_open=True)
         check_int("TeacherConfig.progress_window", self.progress_window, low=2)
         if self.convergence not in CONVERGENCE_TESTS:
             from lgts.errors import UnknownNameError

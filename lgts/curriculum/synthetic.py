@@ -37,7 +37,7 @@ from lgts.curriculum.edges import resolve_edge
 from lgts.curriculum.student import StudentReport, window_stats
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import Edge
-from lgts.validate import check_int
+from lgts.validate import check_float, check_int
 
 #: Keys a student TOML file may have at the top level.
 STUDENT_KEYS = ("default", "horizon", "optimal_steps", "width", "window", "edges")
@@ -95,8 +95,7 @@ class SyntheticStudent:
         self.default = float(default)
         horizon = check_int("horizon", horizon, low=1)
         optimal_steps = check_int("optimal_steps", optimal_steps, low=1, high=horizon)
-        if not isinstance(width, (int, float)) or not (0.0 < width < math.inf):
-            raise InputError(f"width must be a positive number; got {width!r}")
+        check_float("width", width, low=0, low_open=True)
         check_int("window", window, low=1)
         self.window = int(window)
         self.windows: dict[Edge, deque[tuple[bool, float]]] = {}

@@ -22,6 +22,7 @@ from minigrid.core.world_object import Door, Goal, Key, Lava, WorldObj
 from minigrid.minigrid_env import MiniGridEnv
 
 from lgts.errors import InputError
+from lgts.validate import check_int
 
 AT_OUTSIDE = "At(OutsideRoom)"
 HOLDING_KEY_1 = "Holding(Key_1)"
@@ -85,8 +86,7 @@ class FullyObservedMiniGridEnv(MiniGridEnv, abc.ABC):
             max_steps = 10 * size * size
         if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)):
             raise TypeError(f"max_steps must be an int, got {max_steps!r}")
-        if max_steps < 1:
-            raise InputError(f"max_steps must be positive, got {max_steps!r}")
+        check_int("max_steps", max_steps, low=1)
         kwargs.setdefault("highlight", False)
         super().__init__(
             mission_space=mission_space, grid_size=size, max_steps=int(max_steps), **kwargs

@@ -33,6 +33,7 @@ from typing import IO, Any
 from lgts.errors import InputError
 from lgts.experiments.jobs import check_directory, job_state, pack, run_job, unpack
 from lgts.io import read_json, write_json
+from lgts.validate import check_int
 
 SWEEP_FILE = "sweep.json"
 SWEEP_FORMAT = "lgts.sweep/1"
@@ -149,8 +150,7 @@ class RayRunner:
         except ImportError:
             raise InputError("--ray needs Ray: pip install 'lgts[ray]' (plain ray; not "
                              "ray[rllib], which downgrades gymnasium)") from None
-        if not isinstance(steps, int) or isinstance(steps, bool) or steps < 1:
-            raise InputError(f"--ray-steps must be an integer >= 1, got {steps!r}")
+        check_int("--ray-steps", steps, low=1)
         self._ray = ray
         if not ray.is_initialized():
             kwargs: dict[str, Any] = {"log_to_driver": False}

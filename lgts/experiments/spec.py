@@ -45,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from lgts.errors import InputError, UnknownNameError
+from lgts.validate import check_int
 
 #: Top-level keys of a sweep file.
 TOP_KEYS = ("description", "budget", "seeds", "approaches", "train", "overrides", "axis",
@@ -412,5 +413,4 @@ def _known(table: Mapping[str, Any], valid: Iterable[str], kind: str, where: str
 
 
 def _check_int(name: str, value: Any, low: int, file: str) -> None:
-    if not isinstance(value, int) or isinstance(value, bool) or value < low:
-        raise InputError(f"{file}: {name} must be an integer >= {low}, got {value!r}")
+    check_int(f"{file}: {name}", value, low=low)

@@ -28,7 +28,6 @@ from __future__ import annotations
 import http.client
 import ipaddress
 import json
-import math
 import os
 import threading
 import time
@@ -40,6 +39,7 @@ from urllib.parse import urlsplit
 
 from lgts.errors import InputError, LLMError
 from lgts.llm.backends import Completion, Message
+from lgts.validate import check_float, check_int
 
 #: Environment variables read for the API key, in order, when none is named.
 API_KEY_ENVS = ("LGTS_API_KEY", "OPENAI_API_KEY")
@@ -137,18 +137,10 @@ class OpenAIBackend:
             )
         if parts.scheme not in ("http", "https") or not parts.netloc:
             raise InputError(f"base URL must be http:// or https://, got {base_url!r}")
-        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or \
-                not math.isfinite(timeout) or not 0 < timeout <= MAX_TIMEOUT:
-            raise InputError(f"timeout must be a number of seconds in (0, {MAX_TIMEOUT:g}], "
-                             f"got {timeout!r}")
-        if isinstance(retries, bool) or not isinstance(retries, int) or \
-                not 0 <= retries <= MAX_RETRIES:
-            raise InputError(f"retries must be an integer from 0 to {MAX_RETRIES}, got {retries!r}")
-        if max_tokens is not None and (isinstance(max_tokens, bool) or
-                                       not isinstance(max_tokens, int) or
-                                       not 1 <= max_tokens <= MAX_TOKENS):
-            raise InputError(f"max_tokens must be an integer from 1 to {MAX_TOKENS:,}, "
-                             f"got {max_tokens!r}")
+        timeout = check_float("timeout", timeout, low=0, high=MAX_TIMEOUT, low_open=True)
+        retries = check_int("retries", retries, low=0, high=MAX_RETRIES)
+        if max_tokens is not None:
+            max_tokens = check_int("max_tokens", max_tokens, low=1, high=MAX_TOKENS)
         self.model = model
         self.base_url = base_url.rstrip("/")
         if self.base_url.endswith("/chat/completions"):

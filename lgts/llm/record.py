@@ -28,6 +28,7 @@ from lgts.llm.answer import read_state
 from lgts.llm.check import check_paths, judge_answer
 from lgts.logic import formula as F
 from lgts.logic.printer import to_string
+from lgts.validate import check_int
 
 if TYPE_CHECKING:
     from lgts.graphs.subgoal import SubgoalGraph
@@ -206,8 +207,8 @@ def load_llm_json(
         if key in data and not isinstance(data[key], dict):
             raise InputError(f"{path}: key {key!r} must be an object, got {data[key]!r}")
     n = data.get("n")
-    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
-        raise InputError(f"{path}: key 'n' must be a positive integer, got {n!r}")
+    if n is not None:
+        n = check_int(f"{path}: key 'n'", n, low=1)
     attempts = data.get("attempts", [])
     if not isinstance(attempts, list) or not all(isinstance(a, dict) for a in attempts):
         raise InputError(f"{path}: key 'attempts' must be a list of objects")

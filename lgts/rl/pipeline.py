@@ -35,7 +35,7 @@ from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import edge_name
 from lgts.io import atomic_write, read_json, write_json
 from lgts.names import LLM_BACKENDS, LlmBackend
-from lgts.validate import check_int
+from lgts.validate import check_float, check_int
 
 __all__ = ["DEFAULT_BUDGET", "JobConfig", "MainJob", "env_for_domain"]
 
@@ -128,8 +128,8 @@ class JobConfig:
         for name, low in (("budget", 1), ("seed", 0), ("eval_episodes", 0),
                           ("max_attempts", 1)):
             check_int(name, getattr(self, name), low=low)
-        if self.ged_timeout is not None and not self.ged_timeout > 0:
-            raise InputError(f"ged_timeout must be positive, got {self.ged_timeout!r}")
+        if self.ged_timeout is not None:
+            check_float("ged_timeout", self.ged_timeout, low=0, low_open=True)
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as a JSON-able dict."""

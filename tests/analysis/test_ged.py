@@ -168,7 +168,7 @@ def test_worker_validates_its_input():
         optimize_edit(2, [(0, 2)], 1, [], [[0], [0]])
     with pytest.raises(ValueError, match="matching"):
         optimize_edit(2, [], 1, [], [[0], [0]], forced=[(0, 0), (1, 0)])
-    with pytest.raises(ValueError, match="timeout must be positive"):
+    with pytest.raises(ValueError, match="timeout must be a finite number > 0"):
         optimize_edit(1, [], 1, [], [[0]], timeout=0)
 
 

@@ -78,7 +78,7 @@ def _good():
     [
         (lambda d: d.pop("initial"), InputError, "missing key 'initial'"),
         (lambda d: d.update(format="other/2"), InputError, "unknown format 'other/2'"),
-        (lambda d: d.update(states=0), InputError, "'states' must be at least 1"),
+        (lambda d: d.update(states=0), InputError, "'states' must be an integer >= 1"),
         (lambda d: d.update(states="2"), InputError, "'states' must be an integer"),
         (lambda d: d.update(initial=7), InputError, r"initial must be a state 0\.\.1, got 7"),
         (lambda d: d.update(accepting=[True]), InputError, "accepting\\[0\\]"),

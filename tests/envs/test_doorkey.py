@@ -189,7 +189,7 @@ def test_truncates_after_max_steps():
     [
         ({"size": 6}, InputError, "size must be at least 7.*6"),
         ({"size": 7.0}, TypeError, "size must be an int"),
-        ({"max_steps": 0}, InputError, "max_steps must be positive, got 0"),
+        ({"max_steps": 0}, InputError, "max_steps must be an integer >= 1, got 0"),
         ({"max_steps": "10"}, TypeError, "max_steps must be an int"),
     ],
     ids=["too-small", "float-size", "zero-steps", "str-steps"],

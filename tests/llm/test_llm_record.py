@@ -102,7 +102,7 @@ BAD = [
     ({"domain": "doorkey", "responses": ["no paths here"]}, InputError,
      r"key 'responses': no valid path in 1 answer\(s\): responses\[0\]: no sequence found"),
     ({"responses": "text"}, InputError, "key 'responses' must be a list of strings"),
-    ({"n": 0, "paths": [PATH]}, InputError, "key 'n' must be a positive integer"),
+    ({"n": 0, "paths": [PATH]}, InputError, "key 'n' must be an integer >= 1"),
     ({"model": 3, "paths": [PATH]}, InputError, "key 'model' must be a string"),
     ({"attempts": [{"response": 3}]}, InputError, "needs key 'paths'"),
 ]

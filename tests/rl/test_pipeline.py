@@ -20,7 +20,7 @@ def test_settings_round_trip():
     ({"llm": "claude"}, "unknown LLM backend 'claude'"),
     ({"budget": -1}, "budget must be an integer >= 1"),
     ({"seed": 1.5}, "seed must be an integer >= 0"),
-    ({"ged_timeout": 0}, "ged_timeout must be positive"),
+    ({"ged_timeout": 0}, "ged_timeout must be a finite number > 0"),
     ({"llm": "openai", "model": "m", "replay": "x.json"}, "--replay is for --llm replay only"),
 ])
 def test_bad_settings(settings, message):
