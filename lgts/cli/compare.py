@@ -44,10 +44,7 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.cli._common import nesting_guard, warn_graph, write_output
     from lgts.cli.dfa import load_spec
     from lgts.cli.graph import load_llm_graph
-    from lgts.errors import InputError
 
-    if args.ged_timeout is not None and not args.ged_timeout > 0:
-        raise InputError(f"--ged-timeout must be positive, got {args.ged_timeout!r}")
     oracle_path = Path(args.oracle)
     if not oracle_path.is_file():
         raise FileNotFoundError(2, "no such file", str(oracle_path))

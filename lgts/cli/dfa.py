@@ -104,15 +104,14 @@ def translate(
     from lgts.automata import to_dfa
     from lgts.automata.formats import canonical
     from lgts.cli._common import nesting_guard
-    from lgts.errors import InputError, UnknownNameError
+    from lgts.errors import UnknownNameError
+    from lgts.validate import check_float
 
     if args.backend not in BACKEND_NAMES:
         raise UnknownNameError("backend", args.backend, BACKEND_NAMES)
     options: dict[str, Any] = {}
     if args.timeout is not None:
-        if not args.timeout > 0:
-            raise InputError(f"--timeout must be positive, got {args.timeout!r}")
-        options["timeout"] = args.timeout
+        options["timeout"] = check_float("--timeout", args.timeout, low=0, low_open=True)
     others = " or ".join(f"--backend {b}" for b in BACKEND_NAMES if b != args.backend)
     with nesting_guard(source, formula, step=f"translate with the {args.backend} backend",
                        hint=f"nest fewer levels, or try {others}"):

@@ -60,8 +60,6 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.errors import InputError
     from lgts.experiments.spec import load_sweep, parse_list, parse_seeds
 
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers must be at least 1, got {args.workers}")
     if args.ray_steps is not None and args.ray is None:
         raise InputError("--ray-steps needs --ray")
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None

@@ -52,8 +52,6 @@ def _run(args: argparse.Namespace) -> int:
 
         if args.env_id not in gymnasium.registry:
             raise UnknownNameError("environment", args.env_id, lgts.envs.ENV_IDS)
-    if args.tile_size < 1:
-        raise InputError(f"--tile-size must be positive, got {args.tile_size!r}")
     side = (args.size or 10) * args.tile_size
     if side > MAX_PIXELS:
         raise InputError(f"--size {args.size or 10} with --tile-size {args.tile_size} draws "

@@ -44,12 +44,9 @@ def register(sub: Any) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.cli._common import write_output
-    from lgts.errors import InputError
     from lgts.experiments.aggregate import collect, summarise
     from lgts.experiments.tables import render
 
-    if not args.ged_timeout > 0:
-        raise InputError(f"--ged-timeout must be positive, got {args.ged_timeout}")
     collection = collect(args.dir)
     summaries = summarise(collection, ged_timeout=args.ged_timeout)
     title = f"lgts report {args.dir}"

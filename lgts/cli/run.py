@@ -23,7 +23,7 @@ _JOB_FLAGS = {
 
 def register(sub: Any) -> None:
     """Add the ``run`` sub-command."""
-    from lgts.cli._common import add_run_options
+    from lgts.cli._common import add_run_options, timeout_option
     from lgts.cli.propose import DEFAULT_BASE_URL
     from lgts.names import LLM_BACKENDS
 
@@ -67,7 +67,7 @@ def register(sub: Any) -> None:
                    help="episodes of the chained evaluation")
     p.add_argument("--threads", type=int, default=None, metavar="N",
                    help="torch threads (default: lgts train's)")
-    p.add_argument("--ged-timeout", type=float, default=None, metavar="S",
+    p.add_argument("--ged-timeout", type=timeout_option(), default=None, metavar="S",
                    help="time limit of the edit distance in seconds (default: none)")
     add_run_options(p, out="the job's folder (default: runs/DOMAIN-YYYYMMDD-HHMMSS)",
                     budget="training interactions at most",

@@ -134,6 +134,7 @@ BAD_OPTIONS = {
     "dfa-timeout-nan": ("dfa", SPEC, "--timeout", "nan"),
     "dfa-timeout-inf": ("dfa", SPEC, "--timeout", "inf"),
     "compare-ged-timeout": ("compare", LLM, SPEC, "--ged-timeout", "-1"),
+    "run-ged-timeout": ("run", "doorkey", "--ged-timeout", "inf", "--out", "{tmp}/run"),
     "propose-timeout": ("propose", "doorkey", "--llm", "openai", "--model", "m",
                         "--timeout", "1e300"),
     "propose-temperature": ("propose", "doorkey", "--llm", "replay", "--replay", LLM,

@@ -220,3 +220,9 @@ def test_building_the_parser_loads_no_heavy_module():
 def test_version(capsys):
     assert main("--version") == 0
     assert capsys.readouterr().out.strip() == f"lgts {lgts.__version__}"
+
+
+def test_ged_timeout_is_checked_as_every_other_time_limit(capsys):
+    assert main("run", "doorkey", "--ged-timeout", "0") == 2
+    assert "argument --ged-timeout: must be a finite number in (0, 86400], got 0" in \
+        capsys.readouterr().err
