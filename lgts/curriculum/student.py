@@ -14,9 +14,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
-from lgts.errors import InputError
 from lgts.graphs.subgoal import Edge
-from lgts.validate import check_int
+from lgts.validate import check_float, check_int
 
 
 @dataclass(frozen=True)
@@ -46,20 +45,15 @@ class StudentReport:
 
     def __post_init__(self) -> None:
         ret, rate, used = self.average_return, self.success_rate, self.interactions_used
-        if not isinstance(ret, (int, float)) or not math.isfinite(ret):
-            raise InputError(f"StudentReport.average_return must be a finite number; got {ret!r}")
-        if not isinstance(rate, (int, float)) or not 0.0 <= rate <= 1.0:
-            raise InputError(f"StudentReport.success_rate must be in [0, 1]; got {rate!r}")
+        ret = check_float("StudentReport.average_return", ret)
+        rate = check_float("StudentReport.success_rate", rate, low=0, high=1)
         check_int("StudentReport.interactions_used", used, low=1)
-        object.__setattr__(self, "average_return", float(ret))
-        object.__setattr__(self, "success_rate", float(rate))
+        object.__setattr__(self, "average_return", ret)
+        object.__setattr__(self, "success_rate", rate)
         se = self.return_stderr
         if se is not None:
-            if isinstance(se, bool) or not isinstance(se, (int, float)) \
-                    or not math.isfinite(se) or se < 0:
-                raise InputError(f"StudentReport.return_stderr must be None or a finite "
-                                 f"number >= 0; got {se!r}")
-            object.__setattr__(self, "return_stderr", float(se))
+            se = check_float("StudentReport.return_stderr", se, low=0)
+            object.__setattr__(self, "return_stderr", se)
 
 
 @runtime_checkable

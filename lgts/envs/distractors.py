@@ -15,6 +15,7 @@ from minigrid.minigrid_env import MiniGridEnv
 
 from lgts.envs.doorkey import DoorKeyEnv
 from lgts.errors import InputError
+from lgts.validate import check_int
 
 #: The kitchen items, in the order ``num_distractors`` takes them.
 ITEMS = ("Apple", "Plate", "Fruit")
@@ -115,11 +116,8 @@ class DoorKeyDistractorsEnv(DoorKeyEnv):
     ) -> None:
         if isinstance(num_distractors, bool) or not isinstance(num_distractors, (int, np.integer)):
             raise TypeError(f"num_distractors must be an int, got {num_distractors!r}")
-        if not 1 <= num_distractors <= len(ITEMS):
-            raise InputError(
-                f"num_distractors must be between 1 and {len(ITEMS)}, got {num_distractors!r}"
-            )
-        self.num_distractors = int(num_distractors)
+        self.num_distractors = check_int("num_distractors", num_distractors, low=1,
+                                         high=len(ITEMS))
         self.items: dict[str, WorldObj] = {}
         super().__init__(size=size, max_steps=max_steps, **kwargs)
         self._atoms = DoorKeyEnv.ATOMS | {f"Holding({n})" for n in ITEMS[: self.num_distractors]}

@@ -95,8 +95,10 @@ def test_same_seed_same_layout_other_seeds_differ():
 @pytest.mark.parametrize(
     ("kwargs", "error", "match"),
     [
-        ({"num_distractors": 0}, InputError, "between 1 and 3, got 0"),
-        ({"num_distractors": 4}, InputError, "between 1 and 3, got 4"),
+        ({"num_distractors": 0}, InputError,
+         r"num_distractors must be an integer in \[1, 3\], got 0"),
+        ({"num_distractors": 4}, InputError,
+         r"num_distractors must be an integer in \[1, 3\], got 4"),
         ({"num_distractors": "3"}, TypeError, "must be an int"),
         ({"size": 7}, InputError, "at least 8"),
     ],
