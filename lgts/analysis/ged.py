@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from lgts.names import GED_METHODS, GedMethod
+from lgts.validate import check_float
 
 if TYPE_CHECKING:
     import numpy as np
@@ -252,8 +253,8 @@ def _checked_problem(
     for i, k in fixed:
         if not (0 <= i < n1 and 0 <= k < n2):
             raise ValueError(f"forced pair {(i, k)} is out of range")
-    if timeout is not None and not timeout > 0:
-        raise ValueError(f"timeout must be positive, got {timeout!r}")
+    if timeout is not None:
+        check_float("timeout", timeout, low=0, low_open=True)
     if len({i for i, _ in fixed}) != len(fixed) or len({k for _, k in fixed}) != len(fixed):
         raise ValueError(f"forced pairs must be a matching; got {list(fixed)}")
     return _EditProblem(n1, pairs1, n2, pairs2, cost.tolist(), fixed, unit)
@@ -800,6 +801,14 @@ def search_edit(
                         f"optimal after {search.expanded} search nodes", "search")
 
 
+def _class_counts(classes: Sequence[int], of: Sequence[int]) -> dict[int, int]:
+    """How many entries of ``of`` are each of ``classes`` (every class a key, 0 included)."""
+    counts = dict.fromkeys(classes, 0)
+    for c in of:
+        counts[c] += 1
+    return counts
+
+
 class _BranchAndBound:
     """The state of :func:`search_edit`: the partial assignment and the best one found."""
 
@@ -831,12 +840,9 @@ class _BranchAndBound:
             (i for i in range(n1) if i not in self.forced_map), key=lambda i: (-degree[i], i)
         )
         self.classes = sorted(set(classes1) | set(classes2))
-        self.count1 = dict.fromkeys(self.classes, 0)
-        self.count2 = dict.fromkeys(self.classes, 0)
-        for c in classes1:
-            self.count1[c] += 1
-        for c in classes2:
-            self.count2[c] += 1
+        # the unassigned nodes of each graph per label class (for the lower bound)
+        self.count1 = _class_counts(self.classes, classes1)
+        self.count2 = _class_counts(self.classes, classes2)
         self.mapping: dict[int, int | None] = {}
         self.used: set[int] = set()
         self.best_cost = best_cost
@@ -1079,8 +1085,8 @@ def graph_edit_distance(
         from lgts.errors import UnknownNameError
 
         raise UnknownNameError("method", method, METHODS)
-    if timeout is not None and not timeout > 0:
-        raise ValueError(f"timeout must be positive, got {timeout!r}")
+    if timeout is not None:
+        check_float("timeout", timeout, low=0, low_open=True)
     started = time.perf_counter()
     n1, n2 = g1.nodes, g2.nodes
     edges1, edges2, forced = index_graphs(g1, g2)
