@@ -15,14 +15,15 @@ temporal operator is its first-order reading at a position term::
     f M g      ex1 v: t <= v & f(v) & g(v) & all1 w: t <= w & w < v => g(w)
 
 (``F`` and ``G`` are the ``U``/``R`` cases with ``true``/``false`` folded away; ``end``
-is ``false``.) The program is run as ``mona -q -u -w`` in a private temporary folder
-under a time limit and an optional address-space limit, and its own textual DFA is
-read back. MONA's state 0 is a pre-initial state that reads one dummy letter (it would
-carry the Boolean variables, of which there are none); the state it leads to stands
-for the empty string. The result gets a fresh, rejecting initial state with that
-state's transitions, so the empty trace is rejected exactly as in the native
-translation, and the language over non-empty traces is the formula's. The automaton
-is then minimised, so both backends return the same minimal DFA.
+is ``false``.) The program is run as ``mona -q -u -xw`` in a private temporary folder
+under a time limit and an optional address-space limit, and its DFA, printed in MONA's
+external format (the table of its BDD nodes), is read back. MONA's state 0 is a
+pre-initial state that reads one dummy letter (it would carry the Boolean variables,
+of which there are none); the state it leads to stands for the empty string. The
+result gets a fresh, rejecting initial state with that state's transitions, so the
+empty trace is rejected exactly as in the native translation, and the language over
+non-empty traces is the formula's. The automaton is then minimised, so both backends
+return the same minimal DFA.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ import tempfile
 import time
 from bisect import bisect_left
 from collections.abc import Generator, Sequence
+from typing import Any
 
 from lgts.automata.automaton import Automaton
 from lgts.automata.bdd import Function, manager, paused_gc
@@ -248,14 +250,18 @@ def run_mona(
     timeout: float | None = None,
     memory_mb: int | None = DEFAULT_MEMORY_MB,
     binary: str = "mona",
+    external: bool = False,
 ) -> str:
-    """Run ``mona -q -u -w`` on ``program`` in a private temporary folder; return its output.
+    """Run ``mona -q -u -w`` (or ``-xw``) on ``program`` in a private folder; return its output.
 
     Args:
         program: the MONA program text.
         timeout: seconds before the process (and its process group) is killed.
         memory_mb: address-space limit of the process in MiB; None for no limit.
         binary: the name or path of the MONA binary.
+        external: run ``mona -q -u -xw`` instead, which prints the automaton in MONA's
+            external format: its table of BDD nodes rather than every path of each
+            state's BDD (27,000 lines instead of 324,000 for a 514-state arbiter).
 
     Raises:
         BackendError: MONA is missing, reports an error, or dies (e.g. out of memory).
@@ -276,7 +282,7 @@ def run_mona(
         with open(source, "w", encoding="utf-8") as fh:
             fh.write(program)
         proc = subprocess.Popen(
-            [path, "-q", "-u", "-w", source],
+            [path, "-q", "-u", "-xw" if external else "-w", source],
             cwd=folder,
             stdin=subprocess.DEVNULL,
             stdout=subprocess.PIPE,
@@ -293,7 +299,8 @@ def run_mona(
         except BaseException:
             _kill(proc)
             raise
-    if proc.returncode != 0 or "Execution aborted" in out or "Initial state:" not in out:
+    printed = "\nbdd:\n" in out if external else "Initial state:" in out
+    if proc.returncode != 0 or "Execution aborted" in out or not printed:
         detail = (err.strip() or out.strip())[-600:]
         reason = f"exit status {proc.returncode}"
         if proc.returncode < 0:
@@ -346,7 +353,12 @@ _COUNT = re.compile(r"^Automaton has (\d+) states?", re.M)
 def parse_output(
     text: str, names: Sequence[str], *, deadline: float | None = None
 ) -> Automaton:
-    """Read MONA's textual DFA (``mona -u -w``) into an :class:`Automaton`.
+    """Read MONA's DFA (``mona -u -w``, or ``mona -u -xw``) into an :class:`Automaton`.
+
+    Both of MONA's formats are read: the paths of each state's BDD that ``-w`` prints,
+    and the external format of ``-xw`` (:func:`run_mona` with ``external=True``, which
+    :func:`translate` uses), the table of the BDD nodes themselves; the guards are the
+    same BDDs either way.
 
     Args:
         text: MONA's standard output.
@@ -363,6 +375,8 @@ def parse_output(
         BackendTimeout: the deadline passed.
     """
     with paused_gc():  # hundreds of thousands of small objects, none in a cycle
+        if text.lstrip().startswith("MONA DFA"):
+            return _parse_external(text, names, deadline)
         return _parse_output(text, names, deadline)
 
 
@@ -374,12 +388,7 @@ def _parse_output(text: str, names: Sequence[str], deadline: float | None) -> Au
     count = _COUNT.search(text)
     if not (free and initial and accepting and count):
         raise BackendError(f"cannot read mona's output: {text.strip()[:300]!r}")
-    variables = free.group(1).split()
-    index = {f"A{i}": name for i, name in enumerate(names)}
-    try:
-        atoms = [index[v] for v in variables]
-    except KeyError as err:
-        raise BackendError(f"mona reports an unknown variable {err.args[0]!r}") from None
+    atoms = _atoms(free.group(1).split(), names)
     num_states = int(count.group(1))
     if int(initial.group(1)) != 0:
         raise BackendError(f"mona's initial state is {initial.group(1)}, expected 0")
@@ -402,6 +411,22 @@ def _parse_output(text: str, names: Sequence[str], deadline: float | None) -> Au
                                    f"0..{num_states - 1}")
             seen = rows[src].get(dst)  # one state written two ways ("7", "07")
             rows[src][dst] = guard if seen is None else seen | guard
+    return _automaton(names, num_states, final, rows)
+
+
+def _atoms(variables: list[str], names: Sequence[str]) -> list[str]:
+    """The atom of each of MONA's variables ``A{i}``."""
+    index = {f"A{i}": name for i, name in enumerate(names)}
+    try:
+        return [index[v] for v in variables]
+    except KeyError as err:
+        raise BackendError(f"mona reports an unknown variable {err.args[0]!r}") from None
+
+
+def _automaton(
+    names: Sequence[str], num_states: int, final: set[int], rows: list[dict[int, Function]]
+) -> Automaton:
+    """The automaton of MONA's rows, with a fresh initial state in place of state 0."""
     if len(rows[0]) != 1:
         raise BackendError(f"mona's state 0 leads to {sorted(rows[0])}; expected one state")
     (start,) = rows[0]
@@ -415,6 +440,83 @@ def _parse_output(text: str, names: Sequence[str], deadline: float | None) -> Au
         tuple(sorted(names)), num_states, frozenset(final),
         tuple(tuple(sorted(row.items(), key=_first)) for row in rows),
     )
+
+
+#: The header of MONA's external format, field by field, before the table of nodes.
+_EXTERNAL_FIELDS = ("MONA DFA", "number of variables", "variables", "orders", "states",
+                    "initial", "bdd nodes", "final", "behaviour")
+
+
+def _parse_external(text: str, names: Sequence[str], deadline: float | None) -> Automaton:
+    """Read MONA's external format (``mona -u -xw``): a header, then the BDD nodes.
+
+    Each node line is ``index low high``, the variable's position among the free
+    variables and the numbers of the two children, or ``-1 state 0`` for a leaf; the
+    ``behaviour`` line gives the root node of each state. The guards are built from
+    this table by :func:`_node_guards`, as from the diagram rebuilt out of ``-w``'s
+    paths, without reading a line per path.
+    """
+    head, sep, table = text.strip().partition("\nbdd:\n")
+    lines = head.split("\n")
+    if not sep or len(lines) != len(_EXTERNAL_FIELDS):
+        raise BackendError(f"cannot read mona's output: {text.strip()[:300]!r}")
+    fields: dict[str, str] = {}
+    for line, name in zip(lines, _EXTERNAL_FIELDS):
+        key, _, value = line.partition(":")
+        if key.strip() != name:
+            raise BackendError(f"cannot read mona's output: expected {name!r}, got "
+                               f"{line[:80]!r}")
+        fields[name] = value
+    atoms = _atoms(fields["variables"].split(), names)
+    try:
+        num_states = int(fields["states"])
+        initial = int(fields["initial"])
+        count = int(fields["bdd nodes"])
+        final = [int(v) for v in fields["final"].split()]
+        roots = [int(v) for v in fields["behaviour"].split()]
+        numbers = [int(v) for v in table.split()[:-1]]
+    except ValueError as err:
+        raise BackendError(f"cannot read mona's output: {err}") from None
+    if initial != 0:
+        raise BackendError(f"mona's initial state is {initial}, expected 0")
+    if not table.endswith("end") or len(numbers) != 3 * count:
+        raise BackendError(f"mona's table of BDD nodes does not hold the {count} nodes "
+                           f"it announces")
+    if len(final) != num_states or len(roots) != num_states:
+        raise BackendError(f"mona lists {len(final)} final flags and {len(roots)} roots "
+                           f"for {num_states} states")
+    width = len(atoms)
+    index, low, high = numbers[0::3], numbers[1::3], numbers[2::3]
+    # Children sit at deeper variables than their parent (MONA's BDDs are ordered), so
+    # the leaves first, then the nodes from the last variable up, is an order in which
+    # every node comes after its children.
+    order = sorted(range(count), key=lambda i: width if index[i] < 0 else index[i],
+                   reverse=True)
+    position = [0] * count
+    for rank, i in enumerate(order):
+        position[i] = rank
+    nodes: list[tuple[int, int, int]] = []
+    for rank, i in enumerate(order):
+        k = index[i]
+        if k < 0:
+            if not 0 <= low[i] < num_states:
+                raise BackendError(f"mona's BDD node {i} leads to state {low[i]}, outside "
+                                   f"0..{num_states - 1}")
+            nodes.append((-1, low[i], -1))
+            continue
+        lo, hi = low[i], high[i]
+        if not (k < width and 0 <= lo < count and 0 <= hi < count
+                and position[lo] < rank and position[hi] < rank):
+            raise BackendError(f"mona's BDD node {i} ({k} {lo} {hi}) is not a node of an "
+                               f"ordered BDD over {width} variables")
+        nodes.append((k, position[lo], position[hi]))
+    if any(not 0 <= r < count for r in roots):
+        raise BackendError(f"mona names a root outside its {count} BDD nodes")
+    variables = [manager().atom(a) for a in atoms]
+    guards: list[dict[int, Function]] = []
+    _node_guards(nodes, variables, [~x for x in variables], guards, deadline)
+    rows = [dict(guards[position[r]]) for r in roots]
+    return _automaton(names, num_states, {q for q, f in enumerate(final) if f == 1}, rows)
 
 
 def _lines_by_state(
@@ -502,27 +604,8 @@ class _PathReader:
 
     def _guards(self) -> None:
         """The guards of the nodes numbered since the last call (children come first)."""
-        mgr = manager()
-        true = mgr.true
-        ite = mgr.bdd.ite
-        guards = self.guards
-        for k, low, high in self.nodes[len(guards):]:
-            if k < 0:
-                guards.append({low: true})  # type: ignore[dict-item]
-                continue
-            x, not_x = self.variables[k], self.negated[k]
-            below_low, below_high = guards[low], guards[high]  # type: ignore[index]
-            out: dict[str, Function] = {}
-            for dst, h in below_high.items():
-                g = below_low.get(dst)
-                if g is None:
-                    out[dst] = x if h is true else x & h
-                else:
-                    out[dst] = g if g == h else ite(x, h, g)
-            for dst, g in below_low.items():
-                if dst not in out:
-                    out[dst] = not_x if g is true else not_x & g
-            guards.append(out)
+        _node_guards(self.nodes[len(self.guards):], self.variables, self.negated,
+                     self.guards, None)
 
     def _cubes(self, lines: list[str], dsts: list[str]) -> dict[str, Function]:
         """The guard of each target as the union of the cubes of its lines."""
@@ -538,6 +621,42 @@ class _PathReader:
             seen = row.get(dst)
             row[dst] = guard if seen is None else seen | guard
         return row
+
+
+def _node_guards(
+    nodes: Sequence[tuple[int, Any, int]],
+    variables: list[Function],
+    negated: list[Function],
+    guards: list[dict[Any, Function]],
+    deadline: float | None,
+) -> None:
+    """Append to ``guards`` the guard of each target below each of ``nodes``.
+
+    A node is ``(variable position, low, high)``, its children numbered as positions in
+    ``guards`` (so they come first), or ``(-1, target, -1)`` for a leaf. The guard of a
+    target below a node is one ``ite`` on the node's variable of its children's guards.
+    """
+    true = manager().true
+    ite = manager().bdd.ite
+    for number, (k, low, high) in enumerate(nodes):
+        if k < 0:
+            guards.append({low: true})
+            continue
+        if deadline is not None and number % 4096 == 0 and time.monotonic() > deadline:
+            raise BackendTimeout("reading mona's automaton ran past the time limit")
+        x, not_x = variables[k], negated[k]
+        below_low, below_high = guards[low], guards[high]
+        out: dict[Any, Function] = {}
+        for dst, h in below_high.items():
+            g = below_low.get(dst)
+            if g is None:
+                out[dst] = x if h is true else x & h
+            else:
+                out[dst] = g if g == h else ite(x, h, g)
+        for dst, g in below_low.items():
+            if dst not in out:
+                out[dst] = not_x if g is true else not_x & g
+        guards.append(out)
 
 
 def _first(pair: tuple[int, Function]) -> int:
@@ -570,7 +689,8 @@ def translate(
     """
     deadline = None if timeout is None else time.monotonic() + timeout
     program, names = mona_program(formula)
-    text = run_mona(program, timeout=timeout, memory_mb=memory_mb, binary=binary)
+    text = run_mona(program, timeout=timeout, memory_mb=memory_mb, binary=binary,
+                    external=True)
     with paused_gc():
         dfa = parse_output(text, names, deadline=deadline)
         return dfa.minimize() if minimize else dfa

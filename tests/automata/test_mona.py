@@ -39,6 +39,28 @@ A1              X 0
 """  # noqa: W291
 
 
+# What `mona -q -u -xw` printed for the same program: MONA's external format, the table
+# of the BDD nodes (variable position, low, high; -1 and a state for a leaf).
+A_U_B_EXTERNAL = """MONA DFA
+number of variables: 2
+variables: A0 A1
+orders: 2 2
+states: 4
+initial: 0
+bdd nodes: 6
+final: -1 -1 -1 1
+behaviour: 0 1 5 3
+bdd:
+ -1 1 0
+ 0 4 2
+ 1 0 3
+ -1 3 0
+ 1 5 3
+ -1 2 0
+end
+"""
+
+
 def test_program_maps_atoms_to_safe_names():
     text, names = mona_program(parse('Holding(Key_1) U "odd name" & last'))
     assert names == ("Holding(Key_1)", "odd name")
@@ -66,6 +88,38 @@ def test_parse_output_skips_the_dummy_state_and_rejects_the_empty_trace():
     small = dfa.minimize()
     assert small.num_states == 3
     assert equivalent(small, to_dfa(parse("a U b"))) == (True, None)
+
+
+def test_parse_output_reads_the_external_format_as_the_paths():
+    paths, table = parse_output(A_U_B_OUTPUT, ("a", "b")), parse_output(A_U_B_EXTERNAL,
+                                                                         ("a", "b"))
+    assert table.out == paths.out and table.accepting == paths.accepting
+    assert (table.initial, table.atoms) == (paths.initial, paths.atoms)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (A_U_B_EXTERNAL.replace("A1\n", "A1 A7\n"), "unknown variable 'A7'"),
+        (A_U_B_EXTERNAL.replace("orders", "order"), "expected 'orders'"),
+        (A_U_B_EXTERNAL.replace("bdd nodes: 6", "bdd nodes: 7"), "does not hold the 7 nodes"),
+        (A_U_B_EXTERNAL.replace("final: -1 -1 -1 1", "final: -1 -1 1"), "3 final flags"),
+        (A_U_B_EXTERNAL.replace("initial: 0", "initial: 2"), "initial state is 2"),
+        (A_U_B_EXTERNAL.replace(" -1 3 0\n", " -1 9 0\n"), "node 3 leads to state 9"),
+        (A_U_B_EXTERNAL.replace(" 1 0 3\n", " 0 0 3\n"), "is not a node of an ordered BDD"),
+        (A_U_B_EXTERNAL.replace(" 1 0 3\n", " 1 0 8\n"), r"node 2 \(1 0 8\) is not a node"),
+        (A_U_B_EXTERNAL.replace("behaviour: 0 1 5 3", "behaviour: 0 1 5 6"),
+         "root outside its 6 BDD nodes"),
+        (A_U_B_EXTERNAL.replace("states: 4", "states: x"), "invalid literal"),
+        (A_U_B_EXTERNAL.replace("behaviour: 0 1 5 3", "behaviour: 1 1 5 3"),
+         "state 0 leads to"),
+    ],
+    ids=["variable", "field", "count", "final", "initial", "leaf", "order", "child",
+         "root", "number", "dummy"],
+)
+def test_parse_output_external_errors(text, message):
+    with pytest.raises(BackendError, match=message):
+        parse_output(text, ("a", "b"))
 
 
 @pytest.mark.parametrize(
@@ -167,7 +221,11 @@ def test_parse_output_builds_the_guards_of_the_union_of_cubes(seed):
     formula = random_formula(rng, rng.randint(3, 9), atoms=("a", "b", "c", "d", "e"))
     program, names = mona_program(formula)
     text = run_mona(program, timeout=60)
-    assert _rows(parse_output(text, names)) == _union_of_cubes(text, names)
+    paths = parse_output(text, names)
+    assert _rows(paths) == _union_of_cubes(text, names)
+    # MONA's external format (the table of BDD nodes) gives the very same automaton.
+    table = parse_output(run_mona(program, timeout=60, external=True), names)
+    assert table.out == paths.out and table.accepting == paths.accepting
 
 
 def test_parse_output_reads_lines_out_of_order_as_cubes():
