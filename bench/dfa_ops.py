@@ -3,10 +3,13 @@
 Measured in one process, on the same formulas, in the same run:
 
 - the anchors: the native translation of each operand (``to_dfa(f)``) and MONA's own
-  run (the ``mona -q -u -w`` process alone, on ``lgts.automata.mona.mona_program``);
+  run (the ``mona -q -u -xw`` process alone, and ``-w``, on ``mona_program``);
 - ``equivalent(a, b)``, ``includes(a, b)`` and ``includes(b, a)``, each with its
   shortest counterexample when there is one (median of ``--repeat`` runs);
-- the MONA read-back: ``lgts.automata.mona.parse_output`` on MONA's output;
+- the MONA read-back: ``lgts.automata.mona.parse_output`` on MONA's output, as
+  ``translate`` gets it (the program declared in the shared manager's order, the
+  automaton in MONA's external format, ``mona -xw``), and on the paths that ``mona -w``
+  prints for the same program;
 - specs nested 10,000 levels deep (``X`` x 10,000 and ``F`` x 10,000) and 1,000 deep,
   whose ratio tells linear from quadratic.
 
@@ -100,13 +103,13 @@ def median_timed(call: Callable[[], object], repeat: int) -> tuple[object, Time]
                             statistics.median(t.cpu for _, t in runs))
 
 
-def run_mona_timed(program: str) -> tuple[str, Time]:
+def run_mona_timed(program: str, external: bool = True) -> tuple[str, Time]:
     """MONA's output and the wall and CPU time of the mona process alone."""
     from lgts.automata.mona import run_mona
 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall = time.perf_counter()
-    text = run_mona(program, timeout=600, memory_mb=8192)
+    text = run_mona(program, timeout=600, memory_mb=8192, external=external)
     wall = time.perf_counter() - wall
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -120,7 +123,8 @@ class Operand:
     label: str
     dfa: object
     anchor: Time | None  # its native translation, when it was built natively
-    read_back: tuple[int, Time, Time] | None = None  # MONA lines, mona run, read-back
+    #: MONA lines, mona run, read-back (external format), and the same for ``-w``'s paths
+    read_back: tuple[int, Time, Time, int, Time, Time] | None = None
 
 
 def native(label: str, text: str, dialect: str) -> Operand:
@@ -133,14 +137,21 @@ def native(label: str, text: str, dialect: str) -> Operand:
 
 
 def through_mona(label: str, text: str, dialect: str) -> Operand:
-    from lgts.automata.mona import mona_program, parse_output
+    from lgts.automata.mona import manager_order, mona_program, parse_output
     from lgts.logic import parse
 
-    program, names = mona_program(parse(text, dialect=dialect))
+    # As translate() does it: the program declared in the shared manager's order, MONA's
+    # automaton printed in its external format (the table of its BDD nodes).
+    formula = parse(text, dialect=dialect)
+    program, names = mona_program(formula, order=manager_order(formula))
     output, run = run_mona_timed(program)
     raw, read = timed(lambda: parse_output(output, names))
-    lines = output.count("\nState ")
-    return Operand(label, raw.minimize(), None, (lines, run, read))
+    # The same program's automaton printed as the paths of its BDDs (``mona -w``).
+    paths, paths_run = run_mona_timed(program, external=False)
+    _, paths_read = timed(lambda: parse_output(paths, names))
+    return Operand(label, raw.minimize(), None,
+                   (output.count("\n"), run, read, paths.count("\nState "), paths_run,
+                    paths_read))
 
 
 OPS = ("equivalent(a, b)", "includes(a, b)", "includes(b, a)")
@@ -260,12 +271,14 @@ def main(argv: list[str] | None = None) -> int:
                   f"{b.anchor or '-'} | `{row['op']}` | {_answer(row['answer'])} | "
                   f"{row['time']} | {row['ratio']:.3f} |{tail}", flush=True)
     if reads:
-        print("\n| family | DFA | states | MONA lines | mona run | read-back | "
-              "read-back / mona run (CPU) |\n|---|---|---|---|---|---|---|")
+        print("\n| family | DFA | states | format | MONA lines | mona run | read-back | "
+              "read-back / mona run (CPU) |\n|---|---|---|---|---|---|---|---|")
         for family, b in reads:
-            lines, run, read = b.read_back
-            print(f"| {family} | {b.label} | {b.dfa.num_states} | {lines} | {run} | {read} | "
-                  f"{read.cpu / max(run.cpu, 1e-9):.2f} |", flush=True)
+            numbers = b.read_back
+            for how, (lines, run, read) in (("`-xw` (nodes)", numbers[:3]),
+                                            ("`-w` (paths)", numbers[3:])):
+                print(f"| {family} | {b.label} | {b.dfa.num_states} | {how} | {lines} | "
+                      f"{run} | {read} | {read.cpu / max(run.cpu, 1e-9):.2f} |", flush=True)
     deeps = []
     if "deep" in only:
         print("\n| spec | states | translation | 10,000 / 1,000 (CPU) |\n|---|---|---|---|")
@@ -289,7 +302,8 @@ def main(argv: list[str] | None = None) -> int:
     for _, b in reads:
         read = b.read_back[2]
         print(f"- MONA read-back of {b.label}, {b.dfa.num_states} states, under 0.5 s: "
-              f"{read.cpu:.3f} s: {'met' if read.cpu < 0.5 else 'not met'}")
+              f"{read.cpu:.3f} s: {'met' if read.cpu < 0.5 else 'not met'} (of `-w`'s "
+              f"paths: {b.read_back[5].cpu:.3f} s)")
     for op, cost in deeps:
         print(f"- `{op}` x 10,000 under 5 s: {cost.cpu:.3f} s: "
               f"{'met' if cost.cpu < 5 else 'not met'}")

@@ -53,11 +53,16 @@ INSTALL_HINT = "install it with `apt-get install mona` (Debian/Ubuntu) or put it
 _Term = tuple[str | None, int]
 
 
-def mona_program(formula: F.Formula) -> tuple[str, tuple[str, ...]]:
+def mona_program(
+    formula: F.Formula, *, order: Sequence[str] | None = None
+) -> tuple[str, tuple[str, ...]]:
     """Return the MONA program of ``formula`` and the atom names, in variable order.
 
     Atom ``atoms[i]`` is the second-order variable ``A{i}``. The program is written
     with an explicit stack, in time linear in its length, at any nesting depth.
+    ``order`` (the atoms, in any order) is the order of the ``var2`` declaration, which
+    is the order in which MONA's BDDs test the variables; by default it is ``A0, A1,
+    ...``. The numbering of the atoms is the sorted one either way.
 
     Examples:
         >>> from lgts.logic import parse
@@ -74,8 +79,16 @@ def mona_program(formula: F.Formula) -> tuple[str, tuple[str, ...]]:
     encoder = _Encoder({name: f"A{i}" for i, name in enumerate(names)})
     body = encoder.encode(formula, (None, 0))
     lines = ["m2l-str;"]
+    if order is not None:
+        position = {name: i for i, name in enumerate(names)}
+        if sorted(order) != list(names):
+            raise ValueError(f"order {list(order)!r} is not an order of the atoms "
+                             f"{list(names)!r}")
+        declared = [f"A{position[name]}" for name in order]
+    else:
+        declared = [f"A{i}" for i in range(len(names))]
     if names:
-        lines.append("var2 " + ", ".join(f"A{i}" for i in range(len(names))) + ";")
+        lines.append("var2 " + ", ".join(declared) + ";")
     lines.append(body + ";")
     return "\n".join(lines) + "\n", names
 
@@ -456,6 +469,30 @@ def _parse_external(text: str, names: Sequence[str], deadline: float | None) -> 
     this table by :func:`_node_guards`, as from the diagram rebuilt out of ``-w``'s
     paths, without reading a line per path.
     """
+    atoms, num_states, final, roots, numbers = _external_header(text, names)
+    count = len(numbers) // 3
+    nodes, position = _external_nodes(numbers, num_states, len(atoms))
+    if any(not 0 <= r < count for r in roots):
+        raise BackendError(f"mona names a root outside its {count} BDD nodes")
+    variables = [manager().atom(a) for a in atoms]
+    # How often each node's guards are still to be read: by its parents, and as a root.
+    uses = [0] * count
+    for k, lo, hi in nodes:
+        if k >= 0:
+            uses[lo] += 1
+            uses[hi] += 1
+    for r in roots:
+        uses[position[r]] += count + 1  # never let go
+    guards: list[dict[int, Function]] = []
+    _node_guards(nodes, variables, [~x for x in variables], guards, deadline, uses)
+    rows = [dict(guards[position[r]]) for r in roots]
+    return _automaton(names, num_states, {q for q, f in enumerate(final) if f == 1}, rows)
+
+
+def _external_header(
+    text: str, names: Sequence[str]
+) -> tuple[list[str], int, list[int], list[int], list[int]]:
+    """The atoms, state count, final flags, roots and node numbers of the external format."""
     head, sep, table = text.strip().partition("\nbdd:\n")
     lines = head.split("\n")
     if not sep or len(lines) != len(_EXTERNAL_FIELDS):
@@ -485,8 +522,18 @@ def _parse_external(text: str, names: Sequence[str], deadline: float | None) -> 
     if len(final) != num_states or len(roots) != num_states:
         raise BackendError(f"mona lists {len(final)} final flags and {len(roots)} roots "
                            f"for {num_states} states")
-    width = len(atoms)
+    return atoms, num_states, final, roots, numbers
+
+
+def _external_nodes(
+    numbers: list[int], num_states: int, width: int
+) -> tuple[list[tuple[int, int, int]], list[int]]:
+    """The nodes, children first (as :func:`_node_guards` takes them), and their positions.
+
+    ``position[i]`` is where node ``i`` of MONA's table comes in that order.
+    """
     index, low, high = numbers[0::3], numbers[1::3], numbers[2::3]
+    count = len(index)
     # Children sit at deeper variables than their parent (MONA's BDDs are ordered), so
     # the leaves first, then the nodes from the last variable up, is an order in which
     # every node comes after its children.
@@ -510,13 +557,7 @@ def _parse_external(text: str, names: Sequence[str], deadline: float | None) -> 
             raise BackendError(f"mona's BDD node {i} ({k} {lo} {hi}) is not a node of an "
                                f"ordered BDD over {width} variables")
         nodes.append((k, position[lo], position[hi]))
-    if any(not 0 <= r < count for r in roots):
-        raise BackendError(f"mona names a root outside its {count} BDD nodes")
-    variables = [manager().atom(a) for a in atoms]
-    guards: list[dict[int, Function]] = []
-    _node_guards(nodes, variables, [~x for x in variables], guards, deadline)
-    rows = [dict(guards[position[r]]) for r in roots]
-    return _automaton(names, num_states, {q for q, f in enumerate(final) if f == 1}, rows)
+    return nodes, position
 
 
 def _lines_by_state(
@@ -629,12 +670,16 @@ def _node_guards(
     negated: list[Function],
     guards: list[dict[Any, Function]],
     deadline: float | None,
+    uses: list[int] | None = None,
 ) -> None:
     """Append to ``guards`` the guard of each target below each of ``nodes``.
 
     A node is ``(variable position, low, high)``, its children numbered as positions in
     ``guards`` (so they come first), or ``(-1, target, -1)`` for a leaf. The guard of a
     target below a node is one ``ite`` on the node's variable of its children's guards.
+    With ``uses`` (how many times each node's guards are read: by its parents, or more
+    for a root), a node's guards are dropped after their last reading, which keeps the
+    hundreds of thousands of guard wrappers below the roots from piling up.
     """
     true = manager().true
     ite = manager().bdd.ite
@@ -657,10 +702,34 @@ def _node_guards(
             if dst not in out:
                 out[dst] = not_x if g is true else not_x & g
         guards.append(out)
+        if uses is not None:
+            for child in (low, high):
+                uses[child] -= 1
+                if not uses[child]:
+                    guards[child] = {}
 
 
 def _first(pair: tuple[int, Function]) -> int:
     return pair[0]
+
+
+def manager_order(formula: F.Formula) -> list[str]:
+    """The atoms of ``formula`` in the order of the shared BDD manager's variables.
+
+    The atoms the manager does not know yet are declared first, in the order in which
+    they occur in the formula. MONA run on a program declared in this order
+    (:func:`mona_program` with ``order=``) prints BDDs that test the variables in the
+    order of the guards built from them, so each node of its BDDs becomes one node of
+    the guards (no BDD operation has to reorder anything); occurrence order also keeps
+    atoms that constrain each other side by side, which tends to keep MONA's BDDs
+    small (the 20-atom arbiter of ``bench/dfa_ops.py``: 14,340 nodes, against 26,882
+    in sorted order, and a quarter of MONA's time).
+    """
+    mgr = manager()
+    for node in F.subformulas(formula):  # children first, left to right
+        if isinstance(node, F.Atom):
+            mgr.atom(node.name)
+    return sorted(F.atoms(formula), key=mgr.bdd.level_of_var)
 
 
 def translate(
@@ -688,7 +757,7 @@ def translate(
         BackendTimeout: MONA ran past ``timeout``.
     """
     deadline = None if timeout is None else time.monotonic() + timeout
-    program, names = mona_program(formula)
+    program, names = mona_program(formula, order=manager_order(formula))
     text = run_mona(program, timeout=timeout, memory_mb=memory_mb, binary=binary,
                     external=True)
     with paused_gc():

@@ -8,7 +8,13 @@ import pytest
 
 from lgts.automata import equivalent, to_dfa
 from lgts.automata.bdd import manager
-from lgts.automata.mona import mona_program, parse_output, run_mona, translate
+from lgts.automata.mona import (
+    manager_order,
+    mona_program,
+    parse_output,
+    run_mona,
+    translate,
+)
 from lgts.errors import BackendError, BackendTimeout
 from lgts.logic import conjunction, parse
 from lgts.logic import formula as F
@@ -67,6 +73,20 @@ def test_program_maps_atoms_to_safe_names():
     assert text.startswith("m2l-str;\nvar2 A0, A1;\n")
     assert "Holding" not in text and "odd" not in text
     assert "max($)" in text
+
+
+def test_program_declares_the_atoms_in_the_order_asked():
+    text, names = mona_program(parse("F(a & X b) & G c"), order=("c", "a", "b"))
+    assert names == ("a", "b", "c") and "var2 A2, A0, A1;\n" in text
+    with pytest.raises(ValueError, match="not an order of the atoms"):
+        mona_program(parse("a & b"), order=("a", "c"))
+
+
+def test_manager_order_follows_the_shared_manager():
+    formula = parse("G(zz_mona_order_1 -> F zz_mona_order_0)")
+    order = manager_order(formula)  # declared here in the order they occur
+    assert order == ["zz_mona_order_1", "zz_mona_order_0"]
+    assert manager_order(parse("zz_mona_order_0 U zz_mona_order_1")) == order
 
 
 def test_program_without_atoms_declares_none():
@@ -226,6 +246,15 @@ def test_parse_output_builds_the_guards_of_the_union_of_cubes(seed):
     # MONA's external format (the table of BDD nodes) gives the very same automaton.
     table = parse_output(run_mona(program, timeout=60, external=True), names)
     assert table.out == paths.out and table.accepting == paths.accepting
+    # Declared in another order, MONA's BDDs test the variables in another order (and
+    # number the states otherwise): the same language, with the very same guards.
+    program, _ = mona_program(formula, order=names[::-1])
+    small = paths.minimize()
+    for external in (False, True):
+        other = parse_output(run_mona(program, timeout=60, external=external), names)
+        other = other.minimize()
+        assert equivalent(other, small) == (True, None)
+        assert {g for _, g, _ in other.transitions()} == {g for _, g, _ in small.transitions()}
 
 
 def test_parse_output_reads_lines_out_of_order_as_cubes():
