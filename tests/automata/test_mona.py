@@ -205,6 +205,8 @@ def test_memory_limit_is_a_backend_error():
 def test_mona_error_is_a_backend_error():
     with pytest.raises(BackendError, match="mona failed"):
         run_mona("m2l-str;\nthis is not mona;\n")
+    with pytest.raises(BackendError, match="mona failed"):
+        run_mona("m2l-str;\nthis is not mona;\n", external=True)
 
 
 def _union_of_cubes(text: str, names: tuple[str, ...]) -> list[dict[int, object]]:
