@@ -8,7 +8,13 @@ import pytest
 
 from lgts.automata import equivalent, to_dfa
 from lgts.automata.bdd import manager
-from lgts.automata.mona import mona_program, parse_output, run_mona, translate
+from lgts.automata.mona import (
+    manager_order,
+    mona_program,
+    parse_output,
+    run_mona,
+    translate,
+)
 from lgts.errors import BackendError, BackendTimeout
 from lgts.logic import conjunction, parse
 from lgts.logic import formula as F
@@ -39,12 +45,48 @@ A1              X 0
 """  # noqa: W291
 
 
+# What `mona -q -u -xw` printed for the same program: MONA's external format, the table
+# of the BDD nodes (variable position, low, high; -1 and a state for a leaf).
+A_U_B_EXTERNAL = """MONA DFA
+number of variables: 2
+variables: A0 A1
+orders: 2 2
+states: 4
+initial: 0
+bdd nodes: 6
+final: -1 -1 -1 1
+behaviour: 0 1 5 3
+bdd:
+ -1 1 0
+ 0 4 2
+ 1 0 3
+ -1 3 0
+ 1 5 3
+ -1 2 0
+end
+"""
+
+
 def test_program_maps_atoms_to_safe_names():
     text, names = mona_program(parse('Holding(Key_1) U "odd name" & last'))
     assert names == ("Holding(Key_1)", "odd name")
     assert text.startswith("m2l-str;\nvar2 A0, A1;\n")
     assert "Holding" not in text and "odd" not in text
     assert "max($)" in text
+
+
+def test_program_declares_the_atoms_in_the_order_asked():
+    text, names = mona_program(parse("F(a & X b) & G c"), order=("c", "a", "b"))
+    assert names == ("a", "b", "c") and "var2 A2, A0, A1;\n" in text
+    with pytest.raises(ValueError, match="not an order of the atoms"):
+        mona_program(parse("a & b"), order=("a", "c"))
+
+
+def test_manager_order_follows_the_shared_manager():
+    formula = parse("G(zz_mona_order_1 -> F zz_mona_order_0)")
+    order = manager_order(formula)  # declared here in the order they occur
+    assert order == ["zz_mona_order_1", "zz_mona_order_0"]
+    assert manager_order(parse("zz_mona_order_0 U zz_mona_order_1")) == order
 
 
 def test_program_without_atoms_declares_none():
@@ -66,6 +108,38 @@ def test_parse_output_skips_the_dummy_state_and_rejects_the_empty_trace():
     small = dfa.minimize()
     assert small.num_states == 3
     assert equivalent(small, to_dfa(parse("a U b"))) == (True, None)
+
+
+def test_parse_output_reads_the_external_format_as_the_paths():
+    paths, table = parse_output(A_U_B_OUTPUT, ("a", "b")), parse_output(A_U_B_EXTERNAL,
+                                                                         ("a", "b"))
+    assert table.out == paths.out and table.accepting == paths.accepting
+    assert (table.initial, table.atoms) == (paths.initial, paths.atoms)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (A_U_B_EXTERNAL.replace("A1\n", "A1 A7\n"), "unknown variable 'A7'"),
+        (A_U_B_EXTERNAL.replace("orders", "order"), "expected 'orders'"),
+        (A_U_B_EXTERNAL.replace("bdd nodes: 6", "bdd nodes: 7"), "does not hold the 7 nodes"),
+        (A_U_B_EXTERNAL.replace("final: -1 -1 -1 1", "final: -1 -1 1"), "3 final flags"),
+        (A_U_B_EXTERNAL.replace("initial: 0", "initial: 2"), "initial state is 2"),
+        (A_U_B_EXTERNAL.replace(" -1 3 0\n", " -1 9 0\n"), "node 3 leads to state 9"),
+        (A_U_B_EXTERNAL.replace(" 1 0 3\n", " 0 0 3\n"), "is not a node of an ordered BDD"),
+        (A_U_B_EXTERNAL.replace(" 1 0 3\n", " 1 0 8\n"), r"node 2 \(1 0 8\) is not a node"),
+        (A_U_B_EXTERNAL.replace("behaviour: 0 1 5 3", "behaviour: 0 1 5 6"),
+         "root outside its 6 BDD nodes"),
+        (A_U_B_EXTERNAL.replace("states: 4", "states: x"), "invalid literal"),
+        (A_U_B_EXTERNAL.replace("behaviour: 0 1 5 3", "behaviour: 1 1 5 3"),
+         "state 0 leads to"),
+    ],
+    ids=["variable", "field", "count", "final", "initial", "leaf", "order", "child",
+         "root", "number", "dummy"],
+)
+def test_parse_output_external_errors(text, message):
+    with pytest.raises(BackendError, match=message):
+        parse_output(text, ("a", "b"))
 
 
 @pytest.mark.parametrize(
@@ -131,6 +205,8 @@ def test_memory_limit_is_a_backend_error():
 def test_mona_error_is_a_backend_error():
     with pytest.raises(BackendError, match="mona failed"):
         run_mona("m2l-str;\nthis is not mona;\n")
+    with pytest.raises(BackendError, match="mona failed"):
+        run_mona("m2l-str;\nthis is not mona;\n", external=True)
 
 
 def _union_of_cubes(text: str, names: tuple[str, ...]) -> list[dict[int, object]]:
@@ -167,7 +243,20 @@ def test_parse_output_builds_the_guards_of_the_union_of_cubes(seed):
     formula = random_formula(rng, rng.randint(3, 9), atoms=("a", "b", "c", "d", "e"))
     program, names = mona_program(formula)
     text = run_mona(program, timeout=60)
-    assert _rows(parse_output(text, names)) == _union_of_cubes(text, names)
+    paths = parse_output(text, names)
+    assert _rows(paths) == _union_of_cubes(text, names)
+    # MONA's external format (the table of BDD nodes) gives the very same automaton.
+    table = parse_output(run_mona(program, timeout=60, external=True), names)
+    assert table.out == paths.out and table.accepting == paths.accepting
+    # Declared in another order, MONA's BDDs test the variables in another order (and
+    # number the states otherwise): the same language, with the very same guards.
+    program, _ = mona_program(formula, order=names[::-1])
+    small = paths.minimize()
+    for external in (False, True):
+        other = parse_output(run_mona(program, timeout=60, external=external), names)
+        other = other.minimize()
+        assert equivalent(other, small) == (True, None)
+        assert {g for _, g, _ in other.transitions()} == {g for _, g, _ in small.transitions()}
 
 
 def test_parse_output_reads_lines_out_of_order_as_cubes():
