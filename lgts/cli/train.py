@@ -170,8 +170,6 @@ def _create(args: argparse.Namespace) -> tuple[Any, Path]:
         "budget": DEFAULT_BUDGET if args.budget is None else args.budget,
         "eval_deterministic": bool(args.deterministic),
     }
-    if approach == "tscl":
-        settings["teacher"] = "progress"  # TSCL's learning-progress teacher
     for name in ("teacher", "seed", "interactions_per_step", "horizon", "n_envs", "window",
                  "eval_episodes", "checkpoint_every", "threads", "full_horizon", "shaping",
                  "shaping_scale", "observe_monitor", "tscl_tasks"):

@@ -48,6 +48,20 @@ CURVE_COLUMNS = ("step", "interactions", "edge", "src", "dst", "edge_interaction
                  "success_rate", "average_return", "q")
 
 
+def default_teacher(approach: str) -> StrategyName:
+    """The teacher strategy an approach uses unless told otherwise.
+
+    TSCL's teacher is Matiisen et al.'s learning-progress teacher; the curriculum
+    (``lgts``, ``agts``) has the paper's epsilon-greedy teacher, which the other
+    single-task baselines never consult.
+
+    Examples:
+        >>> default_teacher("tscl"), default_teacher("lgts")
+        ('progress', 'epsilon-greedy')
+    """
+    return "progress" if approach == "tscl" else "epsilon-greedy"
+
+
 @dataclass(frozen=True)
 class RunConfig:
     """The settings of a training run (stored in ``run.json``; JSON-able values only).
@@ -60,7 +74,10 @@ class RunConfig:
             ``agrs`` or ``lgrs`` for the single-policy baselines (:mod:`lgts.rl.approaches`).
         env_kwargs: keywords of the environment (``{"size": 7}``).
         domain: the ``--domain`` used to read the graph, if any.
-        teacher: the teacher strategy's name.
+        teacher: the teacher strategy's name; None (the default) picks the approach's
+            own: ``progress`` (the learning-progress teacher) for ``tscl``,
+            ``epsilon-greedy`` (the paper's) for every other approach. The stored
+            config always holds the name.
         teacher_config: other :class:`~lgts.curriculum.TeacherConfig` fields
             (``epsilon``, ``eta``, ...).
         budget: the interactions budget (None: none).
@@ -92,7 +109,7 @@ class RunConfig:
     approach: str = "lgts"
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     domain: str | None = None
-    teacher: StrategyName = "epsilon-greedy"
+    teacher: StrategyName = None  # type: ignore[assignment]  # resolved in __post_init__
     teacher_config: Mapping[str, Any] = field(default_factory=dict)
     budget: int | None = DEFAULT_BUDGET
     seed: int = 0
@@ -114,6 +131,8 @@ class RunConfig:
     def __post_init__(self) -> None:
         if self.approach not in APPROACHES:
             raise UnknownNameError("approach", str(self.approach), APPROACHES)
+        if self.teacher is None:
+            object.__setattr__(self, "teacher", default_teacher(self.approach))
         if self.full_horizon is not None:
             check_int("full_horizon", self.full_horizon, low=1)
         if self.shaping not in SHAPING_NAMES:

@@ -43,6 +43,16 @@ ppo_kwargs = { n_epochs = 3 }
     assert jobs[0]["config"]["budget"] == 100  # --budget wins over the override
 
 
+def test_each_approach_gets_its_own_teacher_unless_the_file_names_one(tmp_path):
+    # TSCL's jobs run the learning-progress teacher, as `lgts train --approach tscl` does
+    sweep = load_sweep(write_sweep(tmp_path, approaches=("lgts", "tscl", "lfs")))
+    teachers = {j["approach"]: j["config"]["teacher"] for j in sweep.jobs()}
+    assert teachers == {"lgts": "epsilon-greedy", "tscl": "progress", "lfs": "epsilon-greedy"}
+    named = load_sweep(write_sweep(tmp_path / "named", approaches=("tscl",),
+                                   extra='[overrides.tscl]\nteacher = "ucb"\n'))
+    assert {j["config"]["teacher"] for j in named.jobs()} == {"ucb"}
+
+
 def test_llm_graphs_with_the_same_stem_get_distinct_names(tmp_path):
     for name in ("a", "b"):
         (tmp_path / name).mkdir()

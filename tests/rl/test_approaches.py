@@ -29,11 +29,21 @@ def config(approach, **kwargs):
     options = dict(env="LgTS-DoorKey-v0", graph=GRAPH[approach], approach=approach,
                    env_kwargs={"size": 7}, n_envs=4, interactions_per_step=128,
                    ppo_kwargs=SMALL_PPO, budget=1000, eval_episodes=3, checkpoint_every=2,
-                   threads=1, teacher="progress" if approach == "tscl" else "epsilon-greedy")
+                   threads=1)
     if approach in SINGLE_POLICY_APPROACHES:
         options["full_horizon"] = 60
     options.update(kwargs)
     return RunConfig(**options)
+
+
+@pytest.mark.parametrize("approach, teacher", [
+    ("tscl", "progress"), ("lgts", "epsilon-greedy"), ("agts", "epsilon-greedy"),
+    ("lfs", "epsilon-greedy")])
+def test_the_default_teacher_is_the_approachs_own(approach, teacher):
+    # the same default however the run is made: lgts train, a sweep job or the library
+    assert config(approach).teacher == teacher
+    assert RunConfig.from_dict(config(approach).to_dict()).teacher == teacher
+    assert config(approach, teacher="ucb").teacher == "ucb"
 
 
 def test_the_approach_names_live_in_one_place():
