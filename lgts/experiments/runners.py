@@ -25,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -116,6 +117,23 @@ _QUEUE: Any = None
 def _pool_init(queue: Any) -> None:
     global _QUEUE
     _QUEUE = queue
+    watch_parent(os.getppid())
+
+
+def watch_parent(parent: int, interval: float = 1.0) -> threading.Thread:
+    """End this process soon after ``parent`` ends (a daemon thread polls the parent pid).
+
+    A pool worker outlives a driver killed with ``kill -9``; left running, it would go on
+    writing its job's run directory while a rerun of the sweep resumes the same job.
+    """
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(interval)
+        os._exit(3)
+
+    thread = threading.Thread(target=watch, name="lgts-parent-watch", daemon=True)
+    thread.start()
+    return thread
 
 
 def _pool_job(job: dict[str, Any], directory: str, tensorboard: Path | None) -> dict[str, Any]:

@@ -66,6 +66,7 @@ from lgts.graphs.shaping import GraphShaping, ShapingMode
 from lgts.graphs.subgoal import Edge, SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
 from lgts.rl.evaluate import ChainEvaluation
+from lgts.rl.integrity import acquire, release
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CURVE_COLUMNS,
@@ -392,7 +393,17 @@ class PolicyRun:
 
         Returns:
             The result dict once the run has finished (see :meth:`finish`), else None.
+
+        Raises:
+            InputError: another process is training this run directory.
         """
+        lock = acquire(self.directory)  # one process trains a run directory at a time
+        try:
+            return self._run(progress, max_steps)
+        finally:
+            release(lock)
+
+    def _run(self, progress: bool, max_steps: int | None) -> dict[str, Any] | None:
         self._running_since = time.perf_counter()
         bar = None
         if progress:

@@ -117,3 +117,37 @@ def test_killed_sweep_resumes_to_the_same_results(sweep_file, pool_sweep, tmp_pa
     assert results(out) == results(pool_sweep)
     sessions = [read_json(d / "stats.json")["sessions"] for d in agts]
     assert max(sessions) == 2  # at least one job was resumed, not started over
+
+
+def test_a_pool_worker_ends_with_its_driver(tmp_path):
+    # the driver starts a "worker" that watches it, prints the worker's pid, and is killed
+    # with -9: the worker must not go on (it would write a job's run directory unseen)
+    worker = ("import sys, time; from lgts.experiments.runners import watch_parent; "
+              "watch_parent(int(sys.argv[1]), interval=0.05); time.sleep(60)")
+    driver = ("import os, subprocess, sys, time; "
+              f"p = subprocess.Popen([sys.executable, '-c', {worker!r}, str(os.getpid())]); "
+              "print(p.pid, flush=True); time.sleep(60)")
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    process = subprocess.Popen([sys.executable, "-c", driver], stdout=subprocess.PIPE,
+                               text=True, env=env)
+    try:
+        pid = int(process.stdout.readline())
+        time.sleep(0.5)
+        os.kill(pid, 0)  # alive while the driver is
+        process.kill()
+        process.wait()
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            try:
+                os.kill(pid, 0)
+            except ProcessLookupError:
+                break
+            with_zombie = Path(f"/proc/{pid}/stat")
+            if with_zombie.exists() and with_zombie.read_text().split()[2] == "Z":
+                break
+            time.sleep(0.1)
+        else:
+            os.kill(pid, signal.SIGKILL)
+            pytest.fail("the worker outlived its driver by 20 s")
+    finally:
+        process.kill()

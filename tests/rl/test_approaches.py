@@ -233,3 +233,17 @@ def test_curves_have_the_shared_columns(tmp_path):
 def test_a_training_run_refuses_a_single_policy_approach(tmp_path):
     with pytest.raises(InputError, match="create_run"):
         TrainingRun.create(tmp_path / "run", config("lfs"))
+
+
+def test_a_second_process_cannot_train_a_locked_baseline_run(tmp_path):
+    from lgts.rl.integrity import LOCK_FILE, acquire, release
+
+    run = create_run(tmp_path / "run", config("lfs"))
+    holder = acquire(run.directory)
+    try:
+        with pytest.raises(InputError, match="another process .* is using this run directory"):
+            open_run(run.directory).run(max_steps=1)
+    finally:
+        release(holder)
+    open_run(run.directory).run(max_steps=1)  # free again, and the lock file is gone after
+    assert not (run.directory / LOCK_FILE).exists()
