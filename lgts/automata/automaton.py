@@ -509,7 +509,8 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     dead = _dead_pairs(a, b, op)
     a_out, b_out = a.out, b.out
     false = manager().false
-    b_index: dict[int, dict[Function, int]] = {}
+    b_index: dict[int, dict[Function, int | tuple[int, ...]]] = {}
+    skip = _skipped(a, op)
     start = (a.initial, b.initial)
     #: pair -> (the pair it was reached from, None for the start's row; i; j)
     parent: dict[tuple[int, int], tuple[tuple[int, int] | None, int, int]] = {}
@@ -525,7 +526,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
                 index = b_index[q] = {g: j for j, (_, g) in enumerate(q_row) if g != false}
             source = None if first else pair
             first = False
-            for i, j in _row_pairs(p_row, q_row, index, false):
+            for i, j in _row_pairs(p_row, q_row, index, false, skip):
                 key = (p_row[i][0], q_row[j][0])
                 if key in parent or dead(key):
                     continue
@@ -549,6 +550,13 @@ def _dead_pairs(a: Automaton, b: Automaton, op: ProductOp):
         return lambda key: key[0] in a_dead or key[1] in b_dead
     # xor: two sinks that agree stay agreeing
     return lambda key: a_sinks.get(key[0], "a") == b_sinks.get(key[1], "b")
+
+
+def _skipped(a: Automaton, op: ProductOp) -> frozenset[int]:
+    """The states of ``a`` that make every pair they are in dead (see :func:`_dead_pairs`)."""
+    if op != "diff":
+        return frozenset()
+    return frozenset(q for q, accepting in _sinks(a).items() if not accepting)
 
 
 def _sinks(automaton: Automaton) -> dict[int, bool]:
@@ -575,15 +583,20 @@ def _trace(parent, key, a_out, b_out, start) -> Trace:
 def _row_pairs(
     p_row: Sequence[tuple[int, Function]],
     q_row: Sequence[tuple[int, Function]],
-    q_index: dict[Function, int],
+    q_index: dict[Function, int | tuple[int, ...]],
     false: Function,
+    skip: frozenset[int] | set[int],
 ) -> list[tuple[int, int]]:
-    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` intersect, sorted.
+    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` meet, sorted.
 
     Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
     of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
-    their positions) meets that one alone. The guards left over on both sides cover the
-    same letters; :func:`_split_pairs` pairs them.
+    their positions) meets that one alone. ``q_index`` also keeps, as a tuple, the
+    positions that a guard of another row paired with ``q_row`` was found to meet: the
+    guard meets the same ones here. The guards of ``p_row`` to a state of ``skip`` are
+    not paired (the search drops what they lead to). The guards left over are paired
+    with those of ``q_row`` by :func:`_split_pairs`, and what they met is kept in
+    ``q_index``.
     """
     if len(p_row) == 1:
         return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
@@ -592,18 +605,33 @@ def _row_pairs(
     pairs: list[tuple[int, int]] = []
     rest: list[tuple[int, Function]] = []
     matched: set[int] = set()
-    for i, (_, g) in enumerate(p_row):
+    whole = True  # whether the guards left over cover what those of q_row left over do
+    for i, (dst, g) in enumerate(p_row):
         j = q_index.get(g)
         if j is None:
             if g != false:
-                rest.append((i, g))
-        else:
+                if dst in skip:
+                    whole = False
+                else:
+                    rest.append((i, g))
+        elif type(j) is int:
             pairs.append((i, j))
             matched.add(j)
+        else:
+            whole = False
+            pairs.extend([(i, k) for k in j])
     if rest:
         others = [(j, g) for j, (_, g) in enumerate(q_row)
                   if j not in matched and g != false]
-        _split_pairs(rest, others, pairs, false)
+        found = sorted(_split_pairs(rest, others, false, whole))
+        last, met = found[0][0], []
+        for i, j in found:
+            if i != last:
+                q_index[p_row[last][1]] = tuple(met)
+                last, met = i, []
+            met.append(j)
+        q_index[p_row[last][1]] = tuple(met)
+        pairs.extend(found)
         pairs.sort()
     return pairs
 
@@ -611,20 +639,23 @@ def _row_pairs(
 def _split_pairs(
     ps: list[tuple[int, Function]],
     qs: list[tuple[int, Function]],
-    out: list[tuple[int, int]],
     false: Function,
-) -> None:
-    """Append the intersecting ``(i, j)`` of two lists of disjoint guards covering one set.
+    whole: bool = True,
+) -> set[tuple[int, int]]:
+    """The intersecting ``(i, j)`` of two lists of disjoint guards.
 
-    Both lists are cut by the topmost variable any of their guards tests, into the
-    cofactors of its two values (read off the BDD nodes, so no BDD is built), and each
-    half is paired the same way, depth first. Within a half, a cofactor of one side
-    equal to a cofactor of the other meets that one alone, and a side left with a single
-    guard meets every guard of the other: when one row refines the other (a guard of
-    one inside one guard of the other), the walk stops about as deep as the refinement
-    goes, where intersecting the guards pairwise costs the product of their numbers.
-    A pair found in both halves is appended once.
+    The guards of ``qs`` cover the letters that those of ``ps`` cover (and all of them
+    when ``whole``). Both lists are cut by the topmost variable any of their guards
+    tests, into the cofactors of its two values (read off the BDD nodes, so no BDD is
+    built), and each half is paired the same way, depth first. Within a half, a
+    cofactor of one side equal to a cofactor of the other meets that one alone, a side
+    left with a single guard that covers the half meets every guard of the other (one
+    of ``qs`` always does; one of ``ps`` does when ``whole``, else when it is true):
+    when one row refines the other (a guard of one inside one guard of the other), the
+    walk stops about as deep as the refinement goes, where intersecting the guards
+    pairwise costs the product of their numbers.
     """
+    true = ~false
     found: set[tuple[int, int]] = set()
     stack = [(ps, qs, False)]  # the caller matched equal guards of the lists it passes
     while stack:
@@ -633,7 +664,7 @@ def _split_pairs(
             ps, qs = _match(ps, qs, found)
         if not ps or not qs:
             continue
-        if len(ps) == 1:
+        if len(ps) == 1 and (whole or ps[0][1] == true):
             i = ps[0][0]
             found.update((i, j) for j, _ in qs)
             continue
@@ -648,7 +679,7 @@ def _split_pairs(
         q0, q1 = _cofactors(qs, q_levels, level, false)
         stack.append((p1, q1, True))
         stack.append((p0, q0, True))
-    out.extend(found)
+    return found
 
 
 def _match(
