@@ -591,9 +591,9 @@ def _row_pairs(
 
     Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
     of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
-    their positions) meets that one alone. ``q_index`` also keeps, as a tuple, the
-    positions that a guard of another row paired with ``q_row`` was found to meet: the
-    guard meets the same ones here. The guards of ``p_row`` to a state of ``skip`` are
+    their positions) meets that one alone. ``q_index`` also keeps what a guard of
+    another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
+    alone, else a tuple of positions): the guard meets the same ones here. The guards of ``p_row`` to a state of ``skip`` are
     not paired (the search drops what they lead to). The guards left over are paired
     with those of ``q_row`` by :func:`_split_pairs`, and what they met is kept in
     ``q_index``.
@@ -615,25 +615,42 @@ def _row_pairs(
                 else:
                     rest.append((i, g))
         elif type(j) is int:
-            pairs.append((i, j))
-            matched.add(j)
-        else:
+            if j >= 0:  # g is q_row[j]'s guard
+                pairs.append((i, j))
+                matched.add(j)
+            else:  # g was found inside q_row[~j]'s guard
+                whole = False
+                pairs.append((i, ~j))
+        else:  # g was found to meet the guards at j
             whole = False
             pairs.extend([(i, k) for k in j])
     if rest:
         others = [(j, g) for j, (_, g) in enumerate(q_row)
                   if j not in matched and g != false]
         found = sorted(_split_pairs(rest, others, false, whole))
-        last, met = found[0][0], []
-        for i, j in found:
-            if i != last:
-                q_index[p_row[last][1]] = tuple(met)
-                last, met = i, []
-            met.append(j)
-        q_index[p_row[last][1]] = tuple(met)
+        if len(found) == len(rest):  # each guard met one guard of q_row (it meets one)
+            for i, j in found:
+                q_index[p_row[i][1]] = ~j
+        else:
+            _learn(found, p_row, q_index)
         pairs.extend(found)
         pairs.sort()
     return pairs
+
+
+def _learn(
+    found: list[tuple[int, int]],
+    p_row: Sequence[tuple[int, Function]],
+    q_index: dict[Function, int | tuple[int, ...]],
+) -> None:
+    """Keep in ``q_index`` the positions that each guard of ``p_row`` in ``found`` met."""
+    last, met = found[0][0], []
+    for i, j in found:
+        if i != last:
+            q_index[p_row[last][1]] = tuple(met) if len(met) > 1 else ~met[0]
+            last, met = i, []
+        met.append(j)
+    q_index[p_row[last][1]] = tuple(met) if len(met) > 1 else ~met[0]
 
 
 def _split_pairs(
