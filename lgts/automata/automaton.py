@@ -593,8 +593,9 @@ def _row_pairs(
     of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
     their positions) meets that one alone. ``q_index`` also keeps what a guard of
     another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
-    alone, else a tuple of positions): the guard meets the same ones here. The guards of ``p_row`` to a state of ``skip`` are
-    not paired (the search drops what they lead to). The guards left over are paired
+    alone, else a tuple of positions): the guard meets the same ones here. The guards
+    of ``p_row`` to a state of ``skip`` are not paired (the search drops what they lead
+    to). The guards left over are paired
     with those of ``q_row`` by :func:`_split_pairs`, and what they met is kept in
     ``q_index``.
     """
@@ -606,8 +607,9 @@ def _row_pairs(
     rest: list[tuple[int, Function]] = []
     matched: set[int] = set()
     whole = True  # whether the guards left over cover what those of q_row left over do
+    get, append = q_index.get, pairs.append
     for i, (dst, g) in enumerate(p_row):
-        j = q_index.get(g)
+        j = get(g)
         if j is None:
             if g != false:
                 if dst in skip:
@@ -615,12 +617,12 @@ def _row_pairs(
                 else:
                     rest.append((i, g))
         elif type(j) is int:
-            if j >= 0:  # g is q_row[j]'s guard
-                pairs.append((i, j))
-                matched.add(j)
-            else:  # g was found inside q_row[~j]'s guard
+            if j < 0:  # g was found inside q_row[~j]'s guard
                 whole = False
-                pairs.append((i, ~j))
+                append((i, ~j))
+            else:  # g is q_row[j]'s guard
+                append((i, j))
+                matched.add(j)
         else:  # g was found to meet the guards at j
             whole = False
             pairs.extend([(i, k) for k in j])
