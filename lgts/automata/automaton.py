@@ -595,9 +595,8 @@ def _row_pairs(
     another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
     alone, else a tuple of positions): the guard meets the same ones here. The guards
     of ``p_row`` to a state of ``skip`` are not paired (the search drops what they lead
-    to). The guards left over are paired
-    with those of ``q_row`` by :func:`_split_pairs`, and what they met is kept in
-    ``q_index``.
+    to). The guards left over are paired with those of ``q_row`` by
+    :func:`_split_pairs`, and what they met is kept in ``q_index``.
     """
     if len(p_row) == 1:
         return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
@@ -630,11 +629,7 @@ def _row_pairs(
         others = [(j, g) for j, (_, g) in enumerate(q_row)
                   if j not in matched and g != false]
         found = sorted(_split_pairs(rest, others, false, whole))
-        if len(found) == len(rest):  # each guard met one guard of q_row (it meets one)
-            for i, j in found:
-                q_index[p_row[i][1]] = ~j
-        else:
-            _learn(found, p_row, q_index)
+        _learn(found, p_row, q_index)
         pairs.extend(found)
         pairs.sort()
     return pairs
@@ -645,14 +640,15 @@ def _learn(
     p_row: Sequence[tuple[int, Function]],
     q_index: dict[Function, int | tuple[int, ...]],
 ) -> None:
-    """Keep in ``q_index`` the positions that each guard of ``p_row`` in ``found`` met."""
-    last, met = found[0][0], []
-    for i, j in found:
-        if i != last:
-            q_index[p_row[last][1]] = tuple(met) if len(met) > 1 else ~met[0]
-            last, met = i, []
-        met.append(j)
-    q_index[p_row[last][1]] = tuple(met) if len(met) > 1 else ~met[0]
+    """Keep in ``q_index`` what each guard of ``p_row`` met (``found``, sorted)."""
+    n, k = len(found), 0
+    while k < n:
+        i, j = found[k]
+        m = k + 1
+        while m < n and found[m][0] == i:
+            m += 1
+        q_index[p_row[i][1]] = ~j if m == k + 1 else tuple(j for _, j in found[k:m])
+        k = m
 
 
 def _split_pairs(

@@ -117,3 +117,44 @@ def test_rows_with_an_empty_guard():
     check(a, b, explicit=True)
     check(b, a, explicit=True)
     assert equivalent(a, a) == (True, None)
+
+
+def test_guards_met_in_one_row_are_remembered_for_the_next():
+    # a's guard `x` comes back in a second row paired with the same row of b, where it
+    # meets two guards (kept as a tuple); `~x & y` lies inside one (kept as ~j); the
+    # guards to a's rejecting sink are not paired at all under "diff".
+    mgr = manager()
+    x, y = mgr.atom("a"), mgr.atom("b")
+    a = Automaton(("a", "b"), 0, frozenset({1}),
+                  (((1, x), (2, ~x)), ((1, x), (3, ~x & y), (2, ~x & ~y)), ((2, mgr.true),),
+                   ((0, x & y), (3, x & ~y), (2, ~x))))
+    b = Automaton(("a", "b"), 0, frozenset({1}),
+                  (((0, x & y), (1, x & ~y), (0, ~x)), ((0, x & y), (1, x & ~y), (0, ~x))))
+    check(a, b, explicit=True)
+    check(b, a, explicit=True)
+    # the pairing itself, against intersecting every two guards
+    from lgts.automata.automaton import _row_pairs
+
+    index: dict = {g: j for j, (_, g) in enumerate(b.out[0])}
+    brute = [[(i, j) for i, (_, g) in enumerate(row) for j, (_, h) in enumerate(b.out[0])
+              if (g & h) != mgr.false] for row in a.out[:2]]
+    for _ in range(2):  # the second time from what the first kept
+        for row, expected in zip(a.out[:2], brute):
+            assert _row_pairs(row, b.out[0], index, mgr.false, frozenset()) == expected
+    assert index[x] == (0, 1) and index[~x & y] == ~2 and index[~x] == 2
+    assert _row_pairs(a.out[3], b.out[0], {}, mgr.false, frozenset({2})) == [(0, 0), (1, 1)]
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_rows_met_again_match_the_reference(seed):
+    # Products where each state of b is paired with several states of a (a is b times
+    # a small monitor), so guards of a come back in rows paired with the same row of b.
+    rng = random.Random(9000 + seed)
+    f = _formula(rng)
+    monitor = random_formula(rng, rng.randint(1, 4), atoms=("a", "b"))
+    for a, b in ((to_dfa(F.And(f, monitor)), to_dfa(f)),
+                 (to_dfa(F.And(f, F.Always(F.Implies(F.Atom("a"),
+                                                       F.WeakNext(F.Not(F.Atom("a"))))))),
+                  to_dfa(f))):
+        check(a, b)
+        check(b, a)
