@@ -615,7 +615,7 @@ def _row_pairs(
                     whole = False
                 else:
                     rest.append((i, g))
-        elif type(j) is int:
+        elif isinstance(j, int):
             if j < 0:  # g was found inside q_row[~j]'s guard
                 whole = False
                 append((i, ~j))
