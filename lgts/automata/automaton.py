@@ -509,7 +509,8 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     dead = _dead_pairs(a, b, op)
     a_out, b_out = a.out, b.out
     false = manager().false
-    b_index: dict[int, dict[Function, int | tuple[int, ...]]] = {}
+    b_index: dict[int, dict[Function, int]] = {}
+    several: list[tuple[int, ...]] = []
     skip = _skipped(a, op)
     start = (a.initial, b.initial)
     #: pair -> (the pair it was reached from, None for the start's row; i; j)
@@ -526,7 +527,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
                 index = b_index[q] = {g: j for j, (_, g) in enumerate(q_row) if g != false}
             source = None if first else pair
             first = False
-            for i, j in _row_pairs(p_row, q_row, index, false, skip):
+            for i, j in _row_pairs(p_row, q_row, index, false, skip, several):
                 key = (p_row[i][0], q_row[j][0])
                 if key in parent or dead(key):
                     continue
@@ -580,12 +581,16 @@ def _trace(parent, key, a_out, b_out, start) -> Trace:
     return trace[::-1]
 
 
+_SEVERAL = 2**40  #: see :func:`_row_pairs`
+
+
 def _row_pairs(
     p_row: Sequence[tuple[int, Function]],
     q_row: Sequence[tuple[int, Function]],
-    q_index: dict[Function, int | tuple[int, ...]],
+    q_index: dict[Function, int],
     false: Function,
     skip: frozenset[int] | set[int],
+    several: list[tuple[int, ...]],
 ) -> list[tuple[int, int]]:
     """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` meet, sorted.
 
@@ -593,7 +598,8 @@ def _row_pairs(
     of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
     their positions) meets that one alone. ``q_index`` also keeps what a guard of
     another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
-    alone, else a tuple of positions): the guard meets the same ones here. The guards
+    alone, else ``-_SEVERAL - k`` for the positions ``several[k]``): the guard meets the
+    same ones here. The guards
     of ``p_row`` to a state of ``skip`` are not paired (the search drops what they lead
     to). The guards left over are paired with those of ``q_row`` by
     :func:`_split_pairs`, and what they met is kept in ``q_index``.
@@ -615,21 +621,20 @@ def _row_pairs(
                     whole = False
                 else:
                     rest.append((i, g))
-        elif isinstance(j, int):
-            if j < 0:  # g was found inside q_row[~j]'s guard
-                whole = False
-                append((i, ~j))
-            else:  # g is q_row[j]'s guard
-                append((i, j))
-                matched.add(j)
-        else:  # g was found to meet the guards at j
+        elif j >= 0:  # g is q_row[j]'s guard
+            append((i, j))
+            matched.add(j)
+        elif j > -_SEVERAL:  # g was found inside q_row[~j]'s guard
             whole = False
-            pairs.extend([(i, k) for k in j])
+            append((i, ~j))
+        else:  # g was found to meet several guards of q_row
+            whole = False
+            pairs.extend([(i, k) for k in several[-j - _SEVERAL]])
     if rest:
         others = [(j, g) for j, (_, g) in enumerate(q_row)
                   if j not in matched and g != false]
         found = sorted(_split_pairs(rest, others, false, whole))
-        _learn(found, p_row, q_index)
+        _learn(found, p_row, q_index, several)
         pairs.extend(found)
         pairs.sort()
     return pairs
@@ -638,7 +643,8 @@ def _row_pairs(
 def _learn(
     found: list[tuple[int, int]],
     p_row: Sequence[tuple[int, Function]],
-    q_index: dict[Function, int | tuple[int, ...]],
+    q_index: dict[Function, int],
+    several: list[tuple[int, ...]],
 ) -> None:
     """Keep in ``q_index`` what each guard of ``p_row`` met (``found``, sorted)."""
     n, k = len(found), 0
@@ -647,7 +653,11 @@ def _learn(
         m = k + 1
         while m < n and found[m][0] == i:
             m += 1
-        q_index[p_row[i][1]] = ~j if m == k + 1 else tuple(j for _, j in found[k:m])
+        if m == k + 1:
+            q_index[p_row[i][1]] = ~j
+        else:
+            q_index[p_row[i][1]] = -_SEVERAL - len(several)
+            several.append(tuple(j for _, j in found[k:m]))
         k = m
 
 

@@ -133,16 +133,18 @@ def test_guards_met_in_one_row_are_remembered_for_the_next():
     check(a, b, explicit=True)
     check(b, a, explicit=True)
     # the pairing itself, against intersecting every two guards
-    from lgts.automata.automaton import _row_pairs
+    from lgts.automata.automaton import _SEVERAL, _row_pairs
 
     index: dict = {g: j for j, (_, g) in enumerate(b.out[0])}
+    several: list = []
     brute = [[(i, j) for i, (_, g) in enumerate(row) for j, (_, h) in enumerate(b.out[0])
               if (g & h) != mgr.false] for row in a.out[:2]]
     for _ in range(2):  # the second time from what the first kept
         for row, expected in zip(a.out[:2], brute):
-            assert _row_pairs(row, b.out[0], index, mgr.false, frozenset()) == expected
-    assert index[x] == (0, 1) and index[~x & y] == ~2 and index[~x] == 2
-    assert _row_pairs(a.out[3], b.out[0], {}, mgr.false, frozenset({2})) == [(0, 0), (1, 1)]
+            assert _row_pairs(row, b.out[0], index, mgr.false, frozenset(), several) == expected
+    assert several == [(0, 1)] and index[x] == -_SEVERAL
+    assert index[~x & y] == ~2 and index[~x] == 2
+    assert _row_pairs(a.out[3], b.out[0], {}, mgr.false, frozenset({2}), []) == [(0, 0), (1, 1)]
 
 
 @pytest.mark.parametrize("seed", range(30))
