@@ -498,9 +498,10 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     the pairs it visits are built, it stops at the first accepting pair, and it skips
     the pairs from which no accepting pair is reachable (a rejecting sink of ``a``, or,
     for ``diff``, an accepting sink of ``b``). The successors of a pair come from
-    :func:`_row_pairs`, which never intersects two guards it can match by identity and
-    pairs the rest by a walk over their BDD nodes, and guards are intersected for the
-    letters of the returned trace alone. Two minimal automata of one language have the same guards
+    :func:`_row_pairs`, which never intersects two guards it can match by identity, nor
+    pairs again a guard it paired with the same row of ``b`` before, and pairs the rest
+    by a walk over their BDD nodes; guards are intersected for the letters of the
+    returned trace alone. Two minimal automata of one language have the same guards
     state for state (guards are canonical BDDs of one manager), so checking them costs
     about one dictionary look-up per transition.
     """
@@ -599,10 +600,9 @@ def _row_pairs(
     their positions) meets that one alone. ``q_index`` also keeps what a guard of
     another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
     alone, else ``-_SEVERAL - k`` for the positions ``several[k]``): the guard meets the
-    same ones here. The guards
-    of ``p_row`` to a state of ``skip`` are not paired (the search drops what they lead
-    to). The guards left over are paired with those of ``q_row`` by
-    :func:`_split_pairs`, and what they met is kept in ``q_index``.
+    same ones here. The guards of ``p_row`` to a state of ``skip`` are not paired (the
+    search drops what they lead to). The guards left over are paired with those of
+    ``q_row`` by :func:`_split_pairs`, and what they met is kept in ``q_index``.
     """
     if len(p_row) == 1:
         return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
