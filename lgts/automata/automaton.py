@@ -498,9 +498,10 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     the pairs it visits are built, it stops at the first accepting pair, and it skips
     the pairs from which no accepting pair is reachable (a rejecting sink of ``a``, or,
     for ``diff``, an accepting sink of ``b``). The successors of a pair come from
-    :func:`_row_pairs`, which never intersects two guards it can match by identity and
-    pairs the rest by a walk over their BDD nodes, and guards are intersected for the
-    letters of the returned trace alone. Two minimal automata of one language have the same guards
+    :func:`_row_pairs`, which never intersects two guards it can match by identity, nor
+    pairs again a guard it paired with the same row of ``b`` before, and pairs the rest
+    by a walk over their BDD nodes; guards are intersected for the letters of the
+    returned trace alone. Two minimal automata of one language have the same guards
     state for state (guards are canonical BDDs of one manager), so checking them costs
     about one dictionary look-up per transition.
     """
@@ -510,6 +511,8 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     a_out, b_out = a.out, b.out
     false = manager().false
     b_index: dict[int, dict[Function, int]] = {}
+    several: list[tuple[int, ...]] = []
+    skip = _skipped(a, op)
     start = (a.initial, b.initial)
     #: pair -> (the pair it was reached from, None for the start's row; i; j)
     parent: dict[tuple[int, int], tuple[tuple[int, int] | None, int, int]] = {}
@@ -525,7 +528,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
                 index = b_index[q] = {g: j for j, (_, g) in enumerate(q_row) if g != false}
             source = None if first else pair
             first = False
-            for i, j in _row_pairs(p_row, q_row, index, false):
+            for i, j in _row_pairs(p_row, q_row, index, false, skip, several):
                 key = (p_row[i][0], q_row[j][0])
                 if key in parent or dead(key):
                     continue
@@ -551,6 +554,13 @@ def _dead_pairs(a: Automaton, b: Automaton, op: ProductOp):
     return lambda key: a_sinks.get(key[0], "a") == b_sinks.get(key[1], "b")
 
 
+def _skipped(a: Automaton, op: ProductOp) -> frozenset[int]:
+    """The states of ``a`` that make every pair they are in dead (see :func:`_dead_pairs`)."""
+    if op != "diff":
+        return frozenset()
+    return frozenset(q for q, accepting in _sinks(a).items() if not accepting)
+
+
 def _sinks(automaton: Automaton) -> dict[int, bool]:
     """The states whose only transition is a loop, each with whether it accepts."""
     return {
@@ -572,18 +582,27 @@ def _trace(parent, key, a_out, b_out, start) -> Trace:
     return trace[::-1]
 
 
+_SEVERAL = 2**40  #: see :func:`_row_pairs`
+
+
 def _row_pairs(
     p_row: Sequence[tuple[int, Function]],
     q_row: Sequence[tuple[int, Function]],
     q_index: dict[Function, int],
     false: Function,
+    skip: frozenset[int] | set[int],
+    several: list[tuple[int, ...]],
 ) -> list[tuple[int, int]]:
-    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` intersect, sorted.
+    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` meet, sorted.
 
     Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
     of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
-    their positions) meets that one alone. The guards left over on both sides cover the
-    same letters; :func:`_split_pairs` pairs them.
+    their positions) meets that one alone. ``q_index`` also keeps what a guard of
+    another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
+    alone, else ``-_SEVERAL - k`` for the positions ``several[k]``): the guard meets the
+    same ones here. The guards of ``p_row`` to a state of ``skip`` are not paired (the
+    search drops what they lead to). The guards left over are paired with those of
+    ``q_row`` by :func:`_split_pairs`, and what they met is kept in ``q_index``.
     """
     if len(p_row) == 1:
         return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
@@ -592,39 +611,76 @@ def _row_pairs(
     pairs: list[tuple[int, int]] = []
     rest: list[tuple[int, Function]] = []
     matched: set[int] = set()
-    for i, (_, g) in enumerate(p_row):
-        j = q_index.get(g)
+    whole = True  # whether the guards left over cover what those of q_row left over do
+    get, append = q_index.get, pairs.append
+    for i, (dst, g) in enumerate(p_row):
+        j = get(g)
         if j is None:
             if g != false:
-                rest.append((i, g))
-        else:
-            pairs.append((i, j))
+                if dst in skip:
+                    whole = False
+                else:
+                    rest.append((i, g))
+        elif j >= 0:  # g is q_row[j]'s guard
+            append((i, j))
             matched.add(j)
+        elif j > -_SEVERAL:  # g was found inside q_row[~j]'s guard
+            whole = False
+            append((i, ~j))
+        else:  # g was found to meet several guards of q_row
+            whole = False
+            pairs.extend([(i, k) for k in several[-j - _SEVERAL]])
     if rest:
         others = [(j, g) for j, (_, g) in enumerate(q_row)
                   if j not in matched and g != false]
-        _split_pairs(rest, others, pairs, false)
+        found = sorted(_split_pairs(rest, others, false, whole))
+        _learn(found, p_row, q_index, several)
+        pairs.extend(found)
         pairs.sort()
     return pairs
+
+
+def _learn(
+    found: list[tuple[int, int]],
+    p_row: Sequence[tuple[int, Function]],
+    q_index: dict[Function, int],
+    several: list[tuple[int, ...]],
+) -> None:
+    """Keep in ``q_index`` what each guard of ``p_row`` met (``found``, sorted)."""
+    n, k = len(found), 0
+    while k < n:
+        i, j = found[k]
+        m = k + 1
+        while m < n and found[m][0] == i:
+            m += 1
+        if m == k + 1:
+            q_index[p_row[i][1]] = ~j
+        else:
+            q_index[p_row[i][1]] = -_SEVERAL - len(several)
+            several.append(tuple(j for _, j in found[k:m]))
+        k = m
 
 
 def _split_pairs(
     ps: list[tuple[int, Function]],
     qs: list[tuple[int, Function]],
-    out: list[tuple[int, int]],
     false: Function,
-) -> None:
-    """Append the intersecting ``(i, j)`` of two lists of disjoint guards covering one set.
+    whole: bool = True,
+) -> set[tuple[int, int]]:
+    """The intersecting ``(i, j)`` of two lists of disjoint guards.
 
-    Both lists are cut by the topmost variable any of their guards tests, into the
-    cofactors of its two values (read off the BDD nodes, so no BDD is built), and each
-    half is paired the same way, depth first. Within a half, a cofactor of one side
-    equal to a cofactor of the other meets that one alone, and a side left with a single
-    guard meets every guard of the other: when one row refines the other (a guard of
-    one inside one guard of the other), the walk stops about as deep as the refinement
-    goes, where intersecting the guards pairwise costs the product of their numbers.
-    A pair found in both halves is appended once.
+    The guards of ``qs`` cover the letters that those of ``ps`` cover (and all of them
+    when ``whole``). Both lists are cut by the topmost variable any of their guards
+    tests, into the cofactors of its two values (read off the BDD nodes, so no BDD is
+    built), and each half is paired the same way, depth first. Within a half, a
+    cofactor of one side equal to a cofactor of the other meets that one alone, a side
+    left with a single guard that covers the half meets every guard of the other (one
+    of ``qs`` always does; one of ``ps`` does when ``whole``, else when it is true):
+    when one row refines the other (a guard of one inside one guard of the other), the
+    walk stops about as deep as the refinement goes, where intersecting the guards
+    pairwise costs the product of their numbers.
     """
+    true = ~false
     found: set[tuple[int, int]] = set()
     stack = [(ps, qs, False)]  # the caller matched equal guards of the lists it passes
     while stack:
@@ -633,7 +689,7 @@ def _split_pairs(
             ps, qs = _match(ps, qs, found)
         if not ps or not qs:
             continue
-        if len(ps) == 1:
+        if len(ps) == 1 and (whole or ps[0][1] == true):
             i = ps[0][0]
             found.update((i, j) for j, _ in qs)
             continue
@@ -648,7 +704,7 @@ def _split_pairs(
         q0, q1 = _cofactors(qs, q_levels, level, false)
         stack.append((p1, q1, True))
         stack.append((p0, q0, True))
-    out.extend(found)
+    return found
 
 
 def _match(
