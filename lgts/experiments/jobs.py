@@ -30,6 +30,7 @@ from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     RESULT_FILE,
     RUN_FILE,
+    SINGLE_POLICY_APPROACHES,
     STATE_FILE,
     STATS_FILE,
     RunConfig,
@@ -70,6 +71,12 @@ def check_directory(job: Mapping[str, Any], directory: str | os.PathLike[str]) -
     want = dict(job["config"])
     have.pop("graph", None)
     want.pop("graph", None)
+    if want.get("full_horizon") is None and have.get("full_horizon") is not None \
+            and want.get("approach") in SINGLE_POLICY_APPROACHES:
+        # a new baseline run stores the horizon it resolved (the environment's limit)
+        from lgts.rl.approaches import resolve_full_horizon
+
+        want["full_horizon"] = resolve_full_horizon(RunConfig.from_dict(job["config"])).full_horizon
     differ = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
     if data.get("graph") != job["graph"]:
         differ.append("graph")

@@ -113,6 +113,29 @@ def create_run(directory: str | os.PathLike[str], config: RunConfig,
     return TrainingRun.create(directory, config, graph, tensorboard=tensorboard)
 
 
+def resolve_full_horizon(config: RunConfig) -> RunConfig:
+    """``config`` with ``full_horizon`` set: the environment's step limit when it is None.
+
+    A new single-policy run stores the resolved value in ``run.json``.
+
+    Raises:
+        InputError: ``full_horizon`` is None and the environment states no step limit.
+    """
+    from dataclasses import replace
+
+    if config.full_horizon is not None:
+        return config
+    env = env_factory(config)()
+    try:
+        limit = env_step_limit(env)
+    finally:
+        env.close()
+    if limit is None:
+        raise InputError(f"{config.env} states no step limit; set full_horizon "
+                         "(--full-horizon T)")
+    return replace(config, full_horizon=limit)
+
+
 def open_run(directory: str | os.PathLike[str], *,
              tensorboard: str | os.PathLike[str] | None = None) -> Any:
     """The run in ``directory`` where its last checkpoint left it, of whatever approach."""
@@ -222,21 +245,10 @@ class PolicyRun:
         Raises:
             InputError: the directory is not empty, or a setting is bad.
         """
-        from dataclasses import replace
-
         from lgts.rl.run import prepare_new_run
 
         directory, graph = prepare_new_run(directory, config, graph)
-        if config.full_horizon is None:
-            env = env_factory(config)()
-            try:
-                limit = env_step_limit(env)
-            finally:
-                env.close()
-            if limit is None:
-                raise InputError(f"{config.env} states no step limit; set full_horizon "
-                                 "(--full-horizon T)")
-            config = replace(config, full_horizon=limit)
+        config = resolve_full_horizon(config)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         run.sessions = 1
         directory.mkdir(parents=True, exist_ok=True)

@@ -65,6 +65,24 @@ def test_a_started_run_must_be_the_same_job(tmp_path):
     check_directory(job, directory)
 
 
+def test_a_started_baseline_run_is_its_job_with_the_horizon_it_resolved(tmp_path):
+    # a new LFS/TSCL run stores full_horizon resolved (the environment's step limit), where
+    # the job has None: a rerun of the sweep must see its own job, not other settings
+    from lgts.rl.approaches import create_run
+    from lgts.rl.rundir import RunConfig
+
+    (job,) = load_sweep(write_sweep(tmp_path, seeds=(0,), approaches=("lfs",))).jobs()
+    assert job["config"]["full_horizon"] is None
+    directory = tmp_path / "run"
+    create_run(directory, RunConfig.from_dict(job["config"]))
+    stored = json.loads((directory / "run.json").read_text())["config"]["full_horizon"]
+    assert stored == 490  # DoorKey size 7: 10 * 7 * 7
+    check_directory(job, directory)
+    explicit = dict(job, config=dict(job["config"], full_horizon=77))
+    with pytest.raises(InputError, match=r"full_horizon \(full_horizon: 490 there, 77 now\)"):
+        check_directory(explicit, directory)
+
+
 def test_a_failing_job_returns_its_error(tmp_path):
     job = load_sweep(write_sweep(tmp_path, seeds=(0,))).jobs()[0]
     job["config"]["ppo_kwargs"] = {"no_such_keyword": 1}
