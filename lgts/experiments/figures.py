@@ -92,11 +92,14 @@ def axis_figure(summaries: Sequence[SettingSummary], axis: str,
             succ.append(found.success.mean or 0.0)
             succ_sd.append(found.success.sd or 0.0)
         left.errorbar(xs, inter, yerr=inter_sd, marker="o", capsize=3, label=approach)
-        right.errorbar(xs, succ, yerr=succ_sd, marker="o", capsize=3, label=approach)
+        # a rate's band stops at 0 and 1 (the SD of two seeds at 0.02 and 0.99 is 0.69)
+        below = [min(sd, m) for m, sd in zip(succ, succ_sd)]
+        above = [min(sd, 1.0 - m) for m, sd in zip(succ, succ_sd)]
+        right.errorbar(xs, succ, yerr=[below, above], marker="o", capsize=3, label=approach)
     left.set_xlabel(axis)
     left.set_ylabel("interactions (mean ± SD)")
     right.set_xlabel(axis)
-    right.set_ylabel("success (mean ± SD)")
+    right.set_ylabel("success (mean ± SD, cut at 0 and 1)")
     right.set_ylim(-0.02, 1.05)
     for ax in (left, right):
         ax.grid(alpha=0.3)
