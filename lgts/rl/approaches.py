@@ -113,8 +113,27 @@ def create_run(directory: str | os.PathLike[str], config: RunConfig,
     return TrainingRun.create(directory, config, graph, tensorboard=tensorboard)
 
 
+def full_horizon(config: RunConfig) -> int:
+    """``T_full`` of a single-policy run: ``full_horizon``, else the environment's step limit.
+
+    Raises:
+        InputError: ``full_horizon`` is None and the environment states no step limit.
+    """
+    if config.full_horizon is not None:
+        return config.full_horizon
+    env = env_factory(config)()
+    try:
+        limit = env_step_limit(env)
+    finally:
+        env.close()
+    if limit is None:
+        raise InputError(f"{config.env} states no step limit; set full_horizon "
+                         "(--full-horizon T)")
+    return limit
+
+
 def resolve_full_horizon(config: RunConfig) -> RunConfig:
-    """``config`` with ``full_horizon`` set: the environment's step limit when it is None.
+    """``config`` with ``full_horizon`` set (:func:`full_horizon`).
 
     A new single-policy run stores the resolved value in ``run.json``.
 
@@ -125,15 +144,7 @@ def resolve_full_horizon(config: RunConfig) -> RunConfig:
 
     if config.full_horizon is not None:
         return config
-    env = env_factory(config)()
-    try:
-        limit = env_step_limit(env)
-    finally:
-        env.close()
-    if limit is None:
-        raise InputError(f"{config.env} states no step limit; set full_horizon "
-                         "(--full-horizon T)")
-    return replace(config, full_horizon=limit)
+    return replace(config, full_horizon=full_horizon(config))
 
 
 def open_run(directory: str | os.PathLike[str], *,
@@ -191,7 +202,7 @@ class PolicyRun:
         self.eval_seed = seeds.evaluation
         self.make_env: Callable[[], Any] = env_factory(config)
         self.teacher_config = config.teacher_settings()
-        self.horizon = config.full_horizon or self._env_limit()
+        self.horizon = full_horizon(config)
         self.tasks = self._tasks()
         self.goal_tasks = [i for i, t in enumerate(self.tasks) if t.goal]
         self.strategy: TeacherStrategy | None = (
@@ -275,16 +286,6 @@ class PolicyRun:
             run.load_state_dict(state)
         run.sessions += 1
         return run
-
-    def _env_limit(self) -> int:
-        env = self.make_env()
-        try:
-            limit = env_step_limit(env)
-        finally:
-            env.close()
-        if limit is None:
-            raise InputError(f"{self.config.env} states no step limit; set full_horizon")
-        return limit
 
     def _tasks(self) -> list[Task]:
         if self.config.approach == "tscl":
