@@ -63,4 +63,4 @@ def test_readme_dry_run_command():
                            "experiments/q1_doorkey.toml", "--dry-run"], cwd=ROOT,
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith("6 jobs in runs/q1_doorkey (experiments/q1_doorkey.toml)")
+    assert done.stdout.startswith("18 jobs in runs/q1_doorkey (experiments/q1_doorkey.toml)")
