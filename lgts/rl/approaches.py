@@ -74,7 +74,6 @@ from lgts.rl.rundir import (
     POLICIES_DIR,
     RESULT_FILE,
     RUN_FILE,
-    RUN_FORMAT,
     SINGLE_POLICY_APPROACHES,
     STATE_FILE,
     STATS_FILE,
@@ -256,15 +255,14 @@ class PolicyRun:
         Raises:
             InputError: the directory is not empty, or a setting is bad.
         """
-        from lgts.rl.run import prepare_new_run
+        from lgts.rl.run import prepare_new_run, run_file
 
         directory, graph = prepare_new_run(directory, config, graph)
         config = resolve_full_horizon(config)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         run.sessions = 1
         directory.mkdir(parents=True, exist_ok=True)
-        write_json(directory / RUN_FILE, {"format": RUN_FORMAT, "config": config.to_dict(),
-                                          "graph": graph.to_json()})
+        write_json(directory / RUN_FILE, run_file(config, graph))
         return run
 
     @classmethod
@@ -295,7 +293,7 @@ class PolicyRun:
     def _oracle(self) -> Any:
         from lgts.rl.run import oracle_spec
 
-        return oracle_spec(self.config)
+        return oracle_spec(self.config, self.directory)
 
     def _shaping(self) -> GraphShaping | None:
         approach = self.config.approach

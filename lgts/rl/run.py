@@ -173,8 +173,7 @@ class TrainingRun:
         run.sessions = 1
         run.teacher = run._new_teacher()
         directory.mkdir(parents=True, exist_ok=True)
-        write_json(directory / RUN_FILE, {"format": RUN_FORMAT, "config": config.to_dict(),
-                                          "graph": graph.to_json()})
+        write_json(directory / RUN_FILE, run_file(config, graph))
         return run
 
     @classmethod
@@ -305,7 +304,7 @@ class TrainingRun:
             evaluation = evaluate_chain(self.make_env, self.graph, result.chain, policies,
                                         episodes=self.config.eval_episodes,
                                         horizon=self.config.horizon, seed=self.eval_seed,
-                                        spec=oracle_spec(self.config))
+                                        spec=oracle_spec(self.config, self.directory))
             rate = evaluation.success_rate
             spec_rate = evaluation.spec_success_rate
         elif not result.converged:
@@ -416,18 +415,60 @@ class TrainingRun:
                           f"uses; edges that need them cannot succeed", stacklevel=3)
 
 
-def oracle_spec(config: RunConfig) -> Formula | None:
+def oracle_spec(config: RunConfig, directory: str | os.PathLike[str] | None = None
+                ) -> Formula | None:
     """The oracle spec of a run's task, None when there is none.
 
-    The spec graph's own formula, else the ``oracle.ltlf`` of the run's domain; None
-    also when the graph file is gone.
+    The spec that ``directory``'s ``run.json`` recorded when the run was made (see
+    :func:`run_file`), so a run resumed or evaluated from another working directory, or
+    after its graph file moved, reads the spec it started with. Without that record (no
+    ``directory``, or a run made before runs kept it): the spec graph's own formula, else
+    the ``oracle.ltlf`` of the run's domain, read again from ``config.graph``; None also
+    when the graph file is gone.
+
+    Raises:
+        InputError: the recorded spec is not a string or does not parse (naming the file).
     """
     from lgts.loading import load_graph as load
 
+    if directory is not None:
+        path = Path(directory) / RUN_FILE
+        data = read_json(path) if path.is_file() else None
+        if isinstance(data, dict) and ORACLE_KEY in data:
+            return _recorded_oracle(data[ORACLE_KEY], path)
     try:
         return load(config.graph, config.domain).oracle()
     except (OSError, LgtsError):
         return None
+
+
+#: the key of ``run.json`` that holds the oracle spec's text (null: the task has none)
+ORACLE_KEY = "oracle"
+
+
+def run_file(config: RunConfig, graph: SubgoalGraph) -> dict[str, Any]:
+    """The contents of a new run's ``run.json``: its settings, its graph and its oracle spec.
+
+    The spec is kept as text (the project's own syntax, which parses back to the same
+    formula), read once here, where ``config.graph`` is known to resolve.
+    """
+    from lgts.logic.printer import to_string
+
+    spec = oracle_spec(config)
+    return {"format": RUN_FORMAT, "config": config.to_dict(), "graph": graph.to_json(),
+            ORACLE_KEY: None if spec is None else to_string(spec)}
+
+
+def _recorded_oracle(text: object, path: Path) -> Formula | None:
+    from lgts.logic import parse
+
+    if text is None:
+        return None
+    with reading(path, "run file"):
+        if not isinstance(text, str):
+            raise InputError(f"'{ORACLE_KEY}' must be the text of an LTLf spec or null, "
+                             f"got {type(text).__name__}")
+        return parse(text, "default", file=f"{path} ({ORACLE_KEY})")
 
 
 def evaluate_run(
@@ -499,7 +540,8 @@ def evaluate_run(
     lock = acquire(directory) if write else None
     try:
         evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
-                                    horizon=config.horizon, seed=seed, spec=oracle_spec(config))
+                                    horizon=config.horizon, seed=seed,
+                                    spec=oracle_spec(config, directory))
         result["success_rate"] = evaluation.success_rate
         result["spec_success_rate"] = evaluation.spec_success_rate
         if write:

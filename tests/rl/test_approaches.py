@@ -247,3 +247,53 @@ def test_a_second_process_cannot_train_a_locked_baseline_run(tmp_path):
         release(holder)
     open_run(run.directory).run(max_steps=1)  # free again, and the lock file is gone after
     assert not (run.directory / LOCK_FILE).exists()
+
+
+@pytest.mark.parametrize("approach", ["tscl", "agts"])
+def test_a_run_keeps_its_oracle_spec_when_opened_from_elsewhere(approach, tmp_path,
+                                                                  monkeypatch):
+    """The spec is read once, when the run is made; a resume from another working
+    directory (where the relative graph path does not resolve) still has it."""
+    from lgts.loading import parse_spec_file
+    from lgts.logic.printer import to_string
+    from lgts.rl.run import oracle_spec
+
+    (tmp_path / "specs").mkdir()
+    (tmp_path / "specs" / "oracle.ltlf").write_text(open(ORACLE).read())
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path)
+    cfg = config(approach, graph="specs/oracle.ltlf", tscl_tasks="appendix")
+    run = create_run(tmp_path / "run", cfg)
+    spec = parse_spec_file(ORACLE)
+    assert read_json(tmp_path / "run" / "run.json")["oracle"] == to_string(spec)
+    tasks = [t.name for t in run.tasks] if approach == "tscl" else None
+    run.run(max_steps=2)
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    assert oracle_spec(cfg) is None  # the graph file does not resolve from here
+    assert oracle_spec(cfg, tmp_path / "run") == spec
+    again = open_run(tmp_path / "run")
+    if approach == "tscl":
+        assert [t.name for t in again.tasks] == tasks
+        data = again.run()
+        assert data["spec_success_rate"] is not None
+
+
+def test_a_damaged_oracle_record_is_an_error_naming_the_file(tmp_path):
+    from lgts.io import write_json
+    from lgts.rl.run import oracle_spec
+
+    cfg = config("lfs")
+    create_run(tmp_path / "run", cfg)
+    path = tmp_path / "run" / "run.json"
+    data = read_json(path)
+    data["oracle"] = "F ("
+    write_json(path, data)
+    with pytest.raises(InputError, match="run.json"):
+        oracle_spec(cfg, tmp_path / "run")
+    data["oracle"] = 3
+    write_json(path, data)
+    with pytest.raises(InputError, match="must be the text of an LTLf spec"):
+        oracle_spec(cfg, tmp_path / "run")
+    del data["oracle"]  # a run made before runs recorded the spec: read from the graph
+    write_json(path, data)
+    assert oracle_spec(cfg, tmp_path / "run") is not None
