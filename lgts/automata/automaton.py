@@ -498,7 +498,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     the pairs it visits are built, it stops at the first accepting pair, and it skips
     the pairs from which no accepting pair is reachable (a rejecting sink of ``a``, or,
     for ``diff``, an accepting sink of ``b``). The successors of a pair come from
-    :func:`_row_pairs`, which never intersects two guards it can match by identity, nor
+    :func:`_successors`, which never intersects two guards it can match by identity, nor
     pairs again a guard it paired with the same row of ``b`` before, and pairs the rest
     by a walk over their BDD nodes; guards are intersected for the letters of the
     returned trace alone. Two minimal automata of one language have the same guards
@@ -510,7 +510,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     dead = _dead_pairs(a, b, op)
     a_out, b_out = a.out, b.out
     false = manager().false
-    b_index: dict[int, dict[Function, int]] = {}
+    rows: dict[int, _Row] = {}
     several: list[tuple[int, ...]] = []
     skip = _skipped(a, op)
     start = (a.initial, b.initial)
@@ -523,13 +523,12 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
             pair = queue.popleft()
             p, q = pair
             p_row, q_row = a_out[p], b_out[q]
-            index = b_index.get(q)
-            if index is None:
-                index = b_index[q] = {g: j for j, (_, g) in enumerate(q_row) if g != false}
+            row = rows.get(q)
+            if row is None:
+                row = rows[q] = _Row(q_row, false)
             source = None if first else pair
             first = False
-            for i, j in _row_pairs(p_row, q_row, index, false, skip, several):
-                key = (p_row[i][0], q_row[j][0])
+            for i, j, key in _successors(p_row, row, parent, false, skip, several):
                 if key in parent or dead(key):
                     continue
                 parent[key] = (source, i, j)
@@ -582,165 +581,273 @@ def _trace(parent, key, a_out, b_out, start) -> Trace:
     return trace[::-1]
 
 
-_SEVERAL = 2**40  #: see :func:`_row_pairs`
+_SEVERAL = 2**40  #: see :func:`_successors`
 
 
-def _row_pairs(
+class _Row:
+    """What the search keeps about one row of ``b`` (the right operand).
+
+    Attributes:
+        out: the row, as in :attr:`Automaton.out`.
+        dsts: the destinations of its guards.
+        index: its non-false guards mapped to their positions, and the guards of rows
+            of ``a`` paired with it before mapped to what they met (see
+            :func:`_successors`).
+        trie: the cuts of its guards (:class:`_Cut`), built when a row of ``a`` first
+            needs them; None before.
+        left_out: the positions of the guards the trie leaves out (see :func:`_successors`).
+    """
+
+    __slots__ = ("out", "dsts", "index", "trie", "left_out")
+
+    def __init__(self, out: Sequence[tuple[int, Function]], false: Function) -> None:
+        self.out = out
+        self.dsts = [dst for dst, _ in out]
+        self.index: dict[Function, int] = {g: j for j, (_, g) in enumerate(out) if g != false}
+        self.trie: _Cut | None = None
+        self.left_out: frozenset[int] = frozenset()
+
+
+class _Cut:
+    """The guards of a row restricted to a cube of letters: one node of the row's trie.
+
+    ``guards`` maps the non-false cofactors of the guards by the cube to the guards'
+    positions. The guards are disjoint, so are their cofactors, so no two non-false
+    ones are equal and the map is one to one. ``level`` is the topmost variable any
+    of them tests; ``low`` and ``high`` are the cuts of the two values of that
+    variable, built by :meth:`split` when first needed (and then shared by every row
+    of ``a`` paired with this row). ``only`` is the position of the one guard left,
+    when there is one.
+    """
+
+    __slots__ = ("guards", "level", "only", "low", "high")
+
+    def __init__(self, guards: dict[Function, int]) -> None:
+        self.guards = guards
+        self.level = min([g.level for g in guards]) if guards else 0
+        self.only = next(iter(guards.values())) if len(guards) == 1 else None
+        self.low: _Cut | None = None
+        self.high: _Cut | None = None
+
+    def halves(self, false: Function) -> tuple[_Cut, _Cut]:
+        """The cuts of the two values of the variable at ``level``, built on first use.
+
+        The cofactors are read off the BDD nodes: no BDD is built.
+        """
+        if self.low is not None and self.high is not None:
+            return self.low, self.high
+        true = ~false
+        level = self.level
+        low: dict[Function, int] = {}
+        high: dict[Function, int] = {}
+        for g, j in self.guards.items():
+            if g.level != level:
+                low[g] = high[g] = j
+                continue
+            g0, g1 = g.low, g.high
+            if g.negated:  # the node's children are those of the complement
+                if g0 != true:
+                    low[~g0] = j
+                if g1 != true:
+                    high[~g1] = j
+            else:
+                if g0 != false:
+                    low[g0] = j
+                if g1 != false:
+                    high[g1] = j
+        self.low, self.high = _Cut(low), _Cut(high)
+        return self.low, self.high
+
+
+def _successors(
     p_row: Sequence[tuple[int, Function]],
-    q_row: Sequence[tuple[int, Function]],
-    q_index: dict[Function, int],
+    row: _Row,
+    seen: dict[tuple[int, int], object],
     false: Function,
     skip: frozenset[int] | set[int],
     several: list[tuple[int, ...]],
-) -> list[tuple[int, int]]:
-    """The index pairs ``(i, j)`` whose guards ``p_row[i]`` and ``q_row[j]`` meet, sorted.
+) -> list[tuple[int, int, tuple[int, int]]]:
+    """The ``(i, j, (dst_i, dst_j))`` whose guards ``p_row[i]``, ``row.out[j]`` meet, sorted.
+
+    Only the pairs of destinations not in ``seen`` are returned: the search skips
+    the others, and most pairs of a search are met again and again.
 
     Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
-    of ``p_row`` that also is a guard of ``q_row`` (``q_index`` maps ``q_row``'s guards to
-    their positions) meets that one alone. ``q_index`` also keeps what a guard of
-    another row paired with ``q_row`` was found to meet (``~j`` for the guard at ``j``
+    of ``p_row`` that also is a guard of ``row`` (``row.index`` maps ``row``'s guards
+    to their positions) meets that one alone. ``row.index`` also keeps what a guard of
+    another row paired with ``row`` was found to meet (``~j`` for the guard at ``j``
     alone, else ``-_SEVERAL - k`` for the positions ``several[k]``): the guard meets the
     same ones here. The guards of ``p_row`` to a state of ``skip`` are not paired (the
-    search drops what they lead to). The guards left over are paired with those of
-    ``q_row`` by :func:`_split_pairs`, and what they met is kept in ``q_index``.
+    search drops what they lead to). The guards left over are paired by
+    :func:`_descend` through the trie of ``row``'s guards, and what they met is kept in
+    ``row.index``.
+
+    The trie leaves out the guards of ``row`` that equal guards of the row of ``a``
+    it was built for (they meet nothing else there, and ``row`` is often paired with
+    rows that share them). It serves any later row of ``a`` that has those guards too:
+    the guards left over are disjoint from the guards of their own row, so from the
+    ones left out, and meet only guards of the trie; otherwise the trie is built
+    again, without leaving out what that row lacks.
     """
-    if len(p_row) == 1:
-        return [(0, j) for j, (_, g) in enumerate(q_row) if g != false]
-    if len(q_row) == 1:
-        return [(i, 0) for i, (_, g) in enumerate(p_row) if g != false]
-    pairs: list[tuple[int, int]] = []
+    out, dsts = row.out, row.dsts
+    found: list[tuple[int, int, tuple[int, int]]] = []
+    add = found.append
+    if len(p_row) == 1 or len(out) == 1:  # one row's single guard meets every guard
+        pairs = ([(0, j) for j, (_, h) in enumerate(out) if h != false] if len(p_row) == 1
+                 else [(i, 0) for i, (_, g) in enumerate(p_row) if g != false])
+        for i, j in pairs:
+            key = (p_row[i][0], dsts[j])
+            if key not in seen:
+                add((i, j, key))
+        return found
     rest: list[tuple[int, Function]] = []
-    matched: set[int] = set()
-    whole = True  # whether the guards left over cover what those of q_row left over do
-    get, append = q_index.get, pairs.append
+    matched: list[int] = []
+    index = row.index
+    get = index.get
     for i, (dst, g) in enumerate(p_row):
         j = get(g)
         if j is None:
-            if g != false:
-                if dst in skip:
-                    whole = False
-                else:
-                    rest.append((i, g))
-        elif j >= 0:  # g is q_row[j]'s guard
-            append((i, j))
-            matched.add(j)
-        elif j > -_SEVERAL:  # g was found inside q_row[~j]'s guard
-            whole = False
-            append((i, ~j))
-        else:  # g was found to meet several guards of q_row
-            whole = False
-            pairs.extend([(i, k) for k in several[-j - _SEVERAL]])
+            if g != false and dst not in skip:
+                rest.append((i, g))
+            continue
+        if j >= 0:  # g is out[j]'s guard
+            matched.append(j)
+        elif j > -_SEVERAL:  # g was found inside out[~j]'s guard
+            j = ~j
+        else:  # g was found to meet several guards of out
+            for j in several[-j - _SEVERAL]:
+                key = (dst, dsts[j])
+                if key not in seen:
+                    add((i, j, key))
+            continue
+        key = (dst, dsts[j])
+        if key not in seen:
+            add((i, j, key))
     if rest:
-        others = [(j, g) for j, (_, g) in enumerate(q_row)
-                  if j not in matched and g != false]
-        found = sorted(_split_pairs(rest, others, false, whole))
-        _learn(found, p_row, q_index, several)
-        pairs.extend(found)
-        pairs.sort()
-    return pairs
-
-
-def _learn(
-    found: list[tuple[int, int]],
-    p_row: Sequence[tuple[int, Function]],
-    q_index: dict[Function, int],
-    several: list[tuple[int, ...]],
-) -> None:
-    """Keep in ``q_index`` what each guard of ``p_row`` met (``found``, sorted)."""
-    n, k = len(found), 0
-    while k < n:
-        i, j = found[k]
-        m = k + 1
-        while m < n and found[m][0] == i:
-            m += 1
-        if m == k + 1:
-            q_index[p_row[i][1]] = ~j
-        else:
-            q_index[p_row[i][1]] = -_SEVERAL - len(several)
-            several.append(tuple(j for _, j in found[k:m]))
-        k = m
-
-
-def _split_pairs(
-    ps: list[tuple[int, Function]],
-    qs: list[tuple[int, Function]],
-    false: Function,
-    whole: bool = True,
-) -> set[tuple[int, int]]:
-    """The intersecting ``(i, j)`` of two lists of disjoint guards.
-
-    The guards of ``qs`` cover the letters that those of ``ps`` cover (and all of them
-    when ``whole``). Both lists are cut by the topmost variable any of their guards
-    tests, into the cofactors of its two values (read off the BDD nodes, so no BDD is
-    built), and each half is paired the same way, depth first. Within a half, a
-    cofactor of one side equal to a cofactor of the other meets that one alone, a side
-    left with a single guard that covers the half meets every guard of the other (one
-    of ``qs`` always does; one of ``ps`` does when ``whole``, else when it is true):
-    when one row refines the other (a guard of one inside one guard of the other), the
-    walk stops about as deep as the refinement goes, where intersecting the guards
-    pairwise costs the product of their numbers.
-    """
-    true = ~false
-    found: set[tuple[int, int]] = set()
-    stack = [(ps, qs, False)]  # the caller matched equal guards of the lists it passes
-    while stack:
-        ps, qs, cut = stack.pop()
-        if cut and len(ps) > 1 and len(qs) > 1:
-            ps, qs = _match(ps, qs, found)
-        if not ps or not qs:
-            continue
-        if len(ps) == 1 and (whole or ps[0][1] == true):
-            i = ps[0][0]
-            found.update((i, j) for j, _ in qs)
-            continue
-        if len(qs) == 1:
-            j = qs[0][0]
-            found.update((i, j) for i, _ in ps)
-            continue
-        p_levels = [g.level for _, g in ps]
-        q_levels = [g.level for _, g in qs]
-        level = min(min(p_levels), min(q_levels))
-        p0, p1 = _cofactors(ps, p_levels, level, false)
-        q0, q1 = _cofactors(qs, q_levels, level, false)
-        stack.append((p1, q1, True))
-        stack.append((p0, q0, True))
+        trie = row.trie
+        if trie is None or not row.left_out <= set(matched):
+            left_out = row.left_out = frozenset(matched)
+            trie = row.trie = _Cut({g: j for j, (_, g) in enumerate(out)
+                                    if j not in left_out and g != false})
+        for (i, g), met in zip(rest, _descend([g for _, g in rest], trie, false)):
+            dst = p_row[i][0]
+            if isinstance(met, int):
+                index[g] = ~met
+                key = (dst, dsts[met])
+                if key not in seen:
+                    add((i, met, key))
+            else:
+                index[g] = -_SEVERAL - len(several)
+                several.append(met)
+                for j in met:
+                    key = (dst, dsts[j])
+                    if key not in seen:
+                        add((i, j, key))
+        found.sort()
     return found
 
 
-def _match(
-    ps: list[tuple[int, Function]], qs: list[tuple[int, Function]], found: set[tuple[int, int]]
-) -> tuple[list[tuple[int, Function]], list[tuple[int, Function]]]:
-    """Record the pairs of equal guards (each meets the other alone); return the rest."""
-    by_guard = {g: j for j, g in qs}
-    rest: list[tuple[int, Function]] = []
-    for i, g in ps:
-        j = by_guard.pop(g, None)
-        if j is None:
-            rest.append((i, g))
+def _descend(guards: list[Function], trie: _Cut, false: Function) -> list[int | tuple[int, ...]]:
+    """The positions of the guards of ``trie`` that each of ``guards`` meets.
+
+    One entry per guard: the position when it meets one guard, else the sorted tuple
+    of them. Each guard comes down the trie along its own BDD, one cut at a time: at
+    a cut, a cofactor of the guard equal to one of the cut's guards meets that one
+    alone (the cut's guards are disjoint), one that is true meets them all, and any
+    cofactor meets the cut's only guard when one is left (the guards of the trie
+    cover what the guard covers). Otherwise the cofactor goes on by its top variable:
+    when the cut's guards do not test it (it lies above their levels), into its two
+    cofactors, the cut unchanged; else into the cut's halves. That is where this
+    gains over cutting both sides in step: a guard that refines the row's guards by
+    an atom they do not test (``g & r`` inside ``h``) is cut by that atom alone, and
+    the row's guards, cut once for every row of ``a`` paired with the row, are
+    neither cut again nor copied. ``guards`` must not hold guards of ``trie`` itself
+    (the top cut is not looked up).
+
+    A cofactor is carried as a BDD node and a flag saying to complement it, so that
+    only the node finally looked up is complemented.
+    """
+    if trie.only is not None:
+        return [trie.only] * len(guards)
+    true = ~false
+    met: list[int | tuple[int, ...]] = []
+    stack: list[tuple[Function, bool, _Cut]] = []
+    push, pop = stack.append, stack.pop
+    top = trie.level
+    top_low, top_high = trie.halves(false)
+    for n in guards:
+        # At the top cut n is none of its guards: unless the top cut's guards do not
+        # test n's top variable, straight into its halves.
+        flip = False
+        cut = top_low
+        at = n.level
+        if at < top:
+            cut = trie
+        elif at == top:
+            lo, hi = n.low, n.high
+            flip = n.negated
+            zero = true if flip else false  # the node of the false cofactor
+            if lo == zero:
+                n, cut = hi, top_high
+            else:
+                if hi != zero:
+                    push((hi, flip, top_high))
+                n = lo
         else:
-            found.add((i, j))
-    if len(rest) == len(ps):
-        return ps, qs
-    return rest, [(j, g) for g, j in by_guard.items()]
-
-
-def _cofactors(
-    guards: list[tuple[int, Function]], levels: list[int], level: int, false: Function
-) -> tuple[list[tuple[int, Function]], list[tuple[int, Function]]]:
-    """The non-false cofactors of ``guards`` (at ``levels``) by the variable at ``level``."""
-    low: list[tuple[int, Function]] = []
-    high: list[tuple[int, Function]] = []
-    for item, at in zip(guards, levels):
-        if at != level:
-            low.append(item)
-            high.append(item)
-            continue
-        k, g = item
-        g0, g1 = g.low, g.high
-        if g.negated:
-            g0, g1 = ~g0, ~g1
-        if g0 != false:
-            low.append((k, g0))
-        if g1 != false:
-            high.append((k, g1))
-    return low, high
+            push((n, False, top_high))
+        first: int | None = None
+        more: list[int] = []
+        while True:
+            j = cut.only
+            if j is None:
+                at, level = n.level, cut.level
+                if at < level:  # the cut's guards do not test n's top variable
+                    lo, hi = n.low, n.high
+                    if n.negated:
+                        flip = not flip
+                    zero = true if flip else false
+                    if lo == zero:
+                        n = hi
+                        continue
+                    if hi != zero:
+                        push((hi, flip, cut))
+                    n = lo
+                    continue
+                g = ~n if flip else n
+                j = cut.guards.get(g)
+                if j is None:
+                    if g == true:
+                        more.extend(cut.guards.values())
+                    else:
+                        low, high = cut.halves(false)
+                        if at != level:  # n does not test the cut's variable
+                            push((n, flip, high))
+                            cut = low
+                            continue
+                        lo, hi = n.low, n.high
+                        if n.negated:
+                            flip = not flip
+                        zero = true if flip else false
+                        if lo == zero:
+                            n, cut = hi, high
+                            continue
+                        if hi != zero:
+                            push((hi, flip, high))
+                        n, cut = lo, low
+                        continue
+            if j is not None:
+                if first is None:
+                    first = j
+                else:
+                    more.append(j)
+            if not stack:
+                break
+            n, flip, cut = pop()
+        if first is not None and not more:
+            met.append(first)
+        else:  # a guard meets one guard of the row in as many cubes as it may
+            if first is not None:
+                more.append(first)
+            meets = sorted(set(more))
+            met.append(meets[0] if len(meets) == 1 else tuple(meets))
+    return met

@@ -133,18 +133,30 @@ def test_guards_met_in_one_row_are_remembered_for_the_next():
     check(a, b, explicit=True)
     check(b, a, explicit=True)
     # the pairing itself, against intersecting every two guards
-    from lgts.automata.automaton import _SEVERAL, _row_pairs
+    from lgts.automata.automaton import _SEVERAL, _Row, _successors
 
-    index: dict = {g: j for j, (_, g) in enumerate(b.out[0])}
+    def pairs(p_row, row, skip=frozenset(), seen=None, several=None):
+        found = _successors(p_row, row, seen or {}, mgr.false, skip,
+                            [] if several is None else several)
+        assert all(key == (p_row[i][0], row.out[j][0]) for i, j, key in found)
+        return [(i, j) for i, j, _ in found]
+
+    row = _Row(b.out[0], mgr.false)
     several: list = []
-    brute = [[(i, j) for i, (_, g) in enumerate(row) for j, (_, h) in enumerate(b.out[0])
-              if (g & h) != mgr.false] for row in a.out[:2]]
+    brute = [[(i, j) for i, (_, g) in enumerate(p_row) for j, (_, h) in enumerate(b.out[0])
+              if (g & h) != mgr.false] for p_row in a.out[:2]]
     for _ in range(2):  # the second time from what the first kept
-        for row, expected in zip(a.out[:2], brute):
-            assert _row_pairs(row, b.out[0], index, mgr.false, frozenset(), several) == expected
-    assert several == [(0, 1)] and index[x] == -_SEVERAL
-    assert index[~x & y] == ~2 and index[~x] == 2
-    assert _row_pairs(a.out[3], b.out[0], {}, mgr.false, frozenset({2}), []) == [(0, 0), (1, 1)]
+        for p_row, expected in zip(a.out[:2], brute):
+            assert pairs(p_row, row, several=several) == expected
+    assert several == [(0, 1)] and row.index[x] == -_SEVERAL
+    assert row.index[~x & y] == ~2 and row.index[~x] == 2
+    # a guard to a state of skip is not paired unless it is one of the row's guards
+    assert pairs(a.out[3], _Row(b.out[0], mgr.false), frozenset({2})) == [
+        (0, 0), (1, 1), (2, 2)]
+    assert pairs(((0, x), (2, ~x)), _Row(b.out[0], mgr.false), frozenset({0})) == [(1, 2)]
+    assert pairs(((0, x), (2, ~x)), _Row(b.out[0], mgr.false)) == [(0, 0), (0, 1), (1, 2)]
+    # the pairs of destinations already seen are left out
+    assert pairs(a.out[1], row, seen={(1, 0): None}) == [(0, 1), (1, 1), (2, 2)]
 
 
 @pytest.mark.parametrize("seed", range(30))
