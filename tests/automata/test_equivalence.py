@@ -156,7 +156,8 @@ def test_guards_met_in_one_row_are_remembered_for_the_next():
     assert pairs(((0, x), (2, ~x)), _Row(b.out[0], mgr.false), frozenset({0})) == [(1, 2)]
     assert pairs(((0, x), (2, ~x)), _Row(b.out[0], mgr.false)) == [(0, 0), (0, 1), (1, 2)]
     # the pairs of destinations already seen are left out
-    assert pairs(a.out[1], row, seen={(1, 0): None}) == [(0, 1), (1, 1), (2, 2)]
+    assert pairs(a.out[1], row, seen={(1, 0): None}, several=several) == [
+        (0, 1), (1, 2), (2, 2)]
 
 
 @pytest.mark.parametrize("seed", range(30))
