@@ -589,7 +589,6 @@ class _Row:
 
     Attributes:
         out: the row, as in :attr:`Automaton.out`.
-        dsts: the destinations of its guards.
         index: its non-false guards mapped to their positions, and the guards of rows
             of ``a`` paired with it before mapped to what they met (see
             :func:`_successors`).
@@ -598,11 +597,10 @@ class _Row:
         left_out: the positions of the guards the trie leaves out (see :func:`_successors`).
     """
 
-    __slots__ = ("out", "dsts", "index", "trie", "left_out")
+    __slots__ = ("out", "index", "trie", "left_out")
 
     def __init__(self, out: Sequence[tuple[int, Function]], false: Function) -> None:
         self.out = out
-        self.dsts = [dst for dst, _ in out]
         self.index: dict[Function, int] = {g: j for j, (_, g) in enumerate(out) if g != false}
         self.trie: _Cut | None = None
         self.left_out: frozenset[int] = frozenset()
@@ -689,14 +687,14 @@ def _successors(
     ones left out, and meet only guards of the trie; otherwise the trie is built
     again, without leaving out what that row lacks.
     """
-    out, dsts = row.out, row.dsts
+    out = row.out
     found: list[tuple[int, int, tuple[int, int]]] = []
     add = found.append
     if len(p_row) == 1 or len(out) == 1:  # one row's single guard meets every guard
         pairs = ([(0, j) for j, (_, h) in enumerate(out) if h != false] if len(p_row) == 1
                  else [(i, 0) for i, (_, g) in enumerate(p_row) if g != false])
         for i, j in pairs:
-            key = (p_row[i][0], dsts[j])
+            key = (p_row[i][0], out[j][0])
             if key not in seen:
                 add((i, j, key))
         return found
@@ -716,11 +714,11 @@ def _successors(
             j = ~j
         else:  # g was found to meet several guards of out
             for j in several[-j - _SEVERAL]:
-                key = (dst, dsts[j])
+                key = (dst, out[j][0])
                 if key not in seen:
                     add((i, j, key))
             continue
-        key = (dst, dsts[j])
+        key = (dst, out[j][0])
         if key not in seen:
             add((i, j, key))
     if rest:
@@ -733,14 +731,14 @@ def _successors(
             dst = p_row[i][0]
             if isinstance(met, int):
                 index[g] = ~met
-                key = (dst, dsts[met])
+                key = (dst, out[met][0])
                 if key not in seen:
                     add((i, met, key))
             else:
                 index[g] = -_SEVERAL - len(several)
                 several.append(met)
                 for j in met:
-                    key = (dst, dsts[j])
+                    key = (dst, out[j][0])
                     if key not in seen:
                         add((i, j, key))
         found.sort()
