@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Container, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from operator import itemgetter
 
@@ -500,10 +500,13 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     for ``diff``, an accepting sink of ``b``). The successors of a pair come from
     :func:`_successors`, which never intersects two guards it can match by identity, nor
     pairs again a guard it paired with the same row of ``b`` before, and pairs the rest
-    by a walk over their BDD nodes; guards are intersected for the letters of the
-    returned trace alone. Two minimal automata of one language have the same guards
-    state for state (guards are canonical BDDs of one manager), so checking them costs
-    about one dictionary look-up per transition.
+    by walking each down a trie of the row of ``b`` (:func:`_descend`); it returns only
+    the successors not reached yet, in the order of the row, and the search takes them
+    in that order, so each pair gets the parent the row-by-row scan would give it.
+    Guards are intersected for the letters of the returned trace alone. Two minimal
+    automata of one language have the same guards state for state (guards are
+    canonical BDDs of one manager), so checking them costs about one dictionary
+    look-up per transition.
     """
     accept = _OPS[op]
     a_accepting, b_accepting = a.accepting, b.accepting
@@ -529,7 +532,7 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
             source = None if first else pair
             first = False
             for i, j, key in _successors(p_row, row, parent, false, skip, several):
-                if key in parent or dead(key):
+                if key in parent or dead(key):  # reached earlier in this row, or dead
                     continue
                 parent[key] = (source, i, j)
                 if accept(key[0] in a_accepting, key[1] in b_accepting):
@@ -660,7 +663,7 @@ class _Cut:
 def _successors(
     p_row: Sequence[tuple[int, Function]],
     row: _Row,
-    seen: dict[tuple[int, int], object],
+    seen: Container[tuple[int, int]],
     false: Function,
     skip: frozenset[int] | set[int],
     several: list[tuple[int, ...]],
@@ -693,15 +696,14 @@ def _successors(
     if len(p_row) == 1 or len(out) == 1:  # one row's single guard meets every guard
         pairs = ([(0, j) for j, (_, h) in enumerate(out) if h != false] if len(p_row) == 1
                  else [(i, 0) for i, (_, g) in enumerate(p_row) if g != false])
-        for i, j in pairs:
-            key = (p_row[i][0], out[j][0])
+        for i, k in pairs:
+            key = (p_row[i][0], out[k][0])
             if key not in seen:
-                add((i, j, key))
+                add((i, k, key))
         return found
     rest: list[tuple[int, Function]] = []
     matched: list[int] = []
-    index = row.index
-    get = index.get
+    get = row.index.get
     for i, (dst, g) in enumerate(p_row):
         j = get(g)
         if j is None:
@@ -713,39 +715,62 @@ def _successors(
         elif j > -_SEVERAL:  # g was found inside out[~j]'s guard
             j = ~j
         else:  # g was found to meet several guards of out
-            for j in several[-j - _SEVERAL]:
-                key = (dst, out[j][0])
+            for k in several[-j - _SEVERAL]:
+                key = (dst, out[k][0])
                 if key not in seen:
-                    add((i, j, key))
+                    add((i, k, key))
             continue
         key = (dst, out[j][0])
         if key not in seen:
             add((i, j, key))
     if rest:
-        trie = row.trie
-        if trie is None or not row.left_out <= set(matched):
-            left_out = row.left_out = frozenset(matched)
-            trie = row.trie = _Cut({g: j for j, (_, g) in enumerate(out)
-                                    if j not in left_out and g != false})
-        for (i, g), met in zip(rest, _descend([g for _, g in rest], trie, false)):
-            dst = p_row[i][0]
-            if isinstance(met, int):
-                index[g] = ~met
-                key = (dst, out[met][0])
-                if key not in seen:
-                    add((i, met, key))
-            else:
-                index[g] = -_SEVERAL - len(several)
-                several.append(met)
-                for j in met:
-                    key = (dst, out[j][0])
-                    if key not in seen:
-                        add((i, j, key))
+        _pair_rest(p_row, row, rest, matched, seen, false, several, found)
         found.sort()
     return found
 
 
-def _descend(guards: list[Function], trie: _Cut, false: Function) -> list[int | tuple[int, ...]]:
+def _pair_rest(
+    p_row: Sequence[tuple[int, Function]],
+    row: _Row,
+    rest: list[tuple[int, Function]],
+    matched: list[int],
+    seen: Container[tuple[int, int]],
+    false: Function,
+    several: list[tuple[int, ...]],
+    found: list[tuple[int, int, tuple[int, int]]],
+) -> None:
+    """Pair the guards ``rest`` of ``p_row`` through the trie of ``row``, as :func:`_successors`.
+
+    ``matched`` holds the positions of the guards of ``row`` that are guards of
+    ``p_row``. What each guard met is kept in ``row.index``; ``found`` gets the
+    successors not in ``seen``.
+    """
+    out, index = row.out, row.index
+    trie = row.trie
+    if trie is None or not row.left_out <= set(matched):
+        left_out = row.left_out = frozenset(matched)
+        trie = row.trie = _Cut({g: j for j, (_, g) in enumerate(out)
+                                if j not in left_out and g != false})
+    add = found.append
+    for (i, g), met in zip(rest, _descend([g for _, g in rest], trie, false)):
+        dst = p_row[i][0]
+        if isinstance(met, int):
+            index[g] = ~met
+            key = (dst, out[met][0])
+            if key not in seen:
+                add((i, met, key))
+        else:
+            index[g] = -_SEVERAL - len(several)
+            several.append(met)
+            for j in met:
+                key = (dst, out[j][0])
+                if key not in seen:
+                    add((i, j, key))
+
+
+def _descend(  # noqa: C901 - one loop kept whole: it runs once per BDD node visited
+    guards: list[Function], trie: _Cut, false: Function
+) -> list[int | tuple[int, ...]]:
     """The positions of the guards of ``trie`` that each of ``guards`` meets.
 
     One entry per guard: the position when it meets one guard, else the sorted tuple
@@ -763,7 +788,8 @@ def _descend(guards: list[Function], trie: _Cut, false: Function) -> list[int | 
     (the top cut is not looked up).
 
     A cofactor is carried as a BDD node and a flag saying to complement it, so that
-    only the node finally looked up is complemented.
+    only the node finally looked up is complemented. The loop is kept whole (it runs
+    once per BDD node visited, where a call would cost about as much as the visit).
     """
     if trie.only is not None:
         return [trie.only] * len(guards)
