@@ -604,7 +604,8 @@ class _Row:
 
     def __init__(self, out: Sequence[tuple[int, Function]], false: Function) -> None:
         self.out = out
-        self.index: dict[Function, int] = {g: j for j, (_, g) in enumerate(out) if g != false}
+        self.index: dict[Function, int] = dict(zip(map(itemgetter(1), out), range(len(out))))
+        self.index.pop(false, None)  # distinct guards but for false ones
         self.trie: _Cut | None = None
         self.left_out: frozenset[int] = frozenset()
 
@@ -616,7 +617,7 @@ class _Cut:
     positions. The guards are disjoint, so are their cofactors, so no two non-false
     ones are equal and the map is one to one. ``level`` is the topmost variable any
     of them tests; ``low`` and ``high`` are the cuts of the two values of that
-    variable, built by :meth:`split` when first needed (and then shared by every row
+    variable, built by :meth:`halves` when first needed (and then shared by every row
     of ``a`` paired with this row). ``only`` is the position of the one guard left,
     when there is one.
     """
@@ -748,9 +749,12 @@ def _pair_rest(
     out, index = row.out, row.index
     trie = row.trie
     if trie is None or not row.left_out <= set(matched):
-        left_out = row.left_out = frozenset(matched)
-        trie = row.trie = _Cut({g: j for j, (_, g) in enumerate(out)
-                                if j not in left_out and g != false})
+        # the row's own guards: the whole index, until it keeps what other guards met
+        guards = dict(index) if trie is None else {g: j for g, j in index.items() if j >= 0}
+        for j in matched:
+            del guards[out[j][1]]
+        trie = row.trie = _Cut(guards)
+        row.left_out = frozenset(matched)
     add = found.append
     for (i, g), met in zip(rest, _descend([g for _, g in rest], trie, false)):
         dst = p_row[i][0]

@@ -173,3 +173,26 @@ def test_rows_met_again_match_the_reference(seed):
                   to_dfa(f))):
         check(a, b)
         check(b, a)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_pairing_matches_intersecting_every_two_guards(seed):
+    # The pairing alone, on rows met in any order: each row of b keeps its trie and what
+    # the guards paired with it met, across rows of a that share guards with it (the
+    # trie is reused) or lack some of those it left out (the trie is built again).
+    from lgts.automata.automaton import _Row, _successors
+
+    rng = random.Random(9500 + seed)
+    mgr = manager()
+    f, g = _formula(rng), _formula(rng)
+    finer = to_dfa(F.And(f, g), minimize=rng.random() < 0.5)
+    coarser = to_dfa(f, minimize=rng.random() < 0.5)
+    for a, b in ((finer, coarser), (coarser, finer)):
+        rows = [_Row(row, mgr.false) for row in b.out]
+        several: list = []
+        for _ in range(40):
+            p_row, q = rng.choice(a.out), rng.randrange(b.num_states)
+            found = _successors(p_row, rows[q], {}, mgr.false, frozenset(), several)
+            assert [(i, j) for i, j, _ in found] == [
+                (i, j) for i, (_, g) in enumerate(p_row) for j, (_, h) in enumerate(b.out[q])
+                if (g & h) != mgr.false]
