@@ -619,7 +619,8 @@ class _Cut:
     of them tests; ``low`` and ``high`` are the cuts of the two values of that
     variable, built by :meth:`halves` when first needed (and then shared by every row
     of ``a`` paired with this row). ``only`` is the position of the one guard left,
-    when there is one.
+    when there is one, and -1 when none is (a cut that only rows breaking the invariant
+    of :class:`Automaton` reach: what reaches it meets nothing).
     """
 
     __slots__ = ("guards", "level", "only", "low", "high")
@@ -627,7 +628,8 @@ class _Cut:
     def __init__(self, guards: dict[Function, int]) -> None:
         self.guards = guards
         self.level = min([g.level for g in guards]) if guards else 0
-        self.only = next(iter(guards.values())) if len(guards) == 1 else None
+        self.only = (next(iter(guards.values())) if len(guards) == 1
+                     else None if guards else -1)
         self.low: _Cut | None = None
         self.high: _Cut | None = None
 
@@ -796,7 +798,7 @@ def _descend(  # noqa: C901 - one loop kept whole: it runs once per BDD node vis
     once per BDD node visited, where a call would cost about as much as the visit).
     """
     if trie.only is not None:
-        return [trie.only] * len(guards)
+        return [trie.only if trie.only >= 0 else ()] * len(guards)
     true = ~false
     met: list[int | tuple[int, ...]] = []
     stack: list[tuple[Function, bool, _Cut]] = []
@@ -863,7 +865,7 @@ def _descend(  # noqa: C901 - one loop kept whole: it runs once per BDD node vis
                             push((hi, flip, high))
                         n, cut = lo, low
                         continue
-            if j is not None:
+            if j is not None and j >= 0:
                 if first is None:
                     first = j
                 else:
