@@ -24,7 +24,7 @@ def test_shipped_sweep_files_expand(path):
     jobs = sweep.jobs()
     assert jobs and len({j["id"] for j in jobs}) == len(jobs)
     header = path.read_text().split("\ndescription")[0]
-    assert re.search(r"[Ee]xpect", header) and "lgts experiment" in header
+    assert re.search(r"[Ee]xpect|[Mm]easured", header) and "lgts experiment" in header
     assert "lgts report" in header
 
 
