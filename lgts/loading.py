@@ -30,8 +30,8 @@ if TYPE_CHECKING:
     from lgts.graphs.subgoal import SubgoalGraph
     from lgts.logic.formula import Formula
 
-__all__ = ["LoadedGraph", "load_graph", "load_llm_graph", "load_spec_graph", "parse_spec_file",
-           "resolve_domain"]
+__all__ = ["LoadedGraph", "load_graph", "load_llm_graph", "load_oracle", "load_spec_graph",
+           "parse_spec_file", "resolve_domain"]
 
 #: The approach a graph file stands for, by kind of file.
 LLM_APPROACH = "lgts"
@@ -62,9 +62,13 @@ class LoadedGraph:
         """The oracle spec of the task: the spec itself, else the domain's ``oracle.ltlf``."""
         if self.spec is not None:
             return self.spec
-        if self.domain is None or self.domain.oracle_path is None:
-            return None
-        return parse_spec_file(self.domain.oracle_path)
+        return _domain_oracle(self.domain)
+
+
+def _domain_oracle(domain: Domain | None) -> Formula | None:
+    if domain is None or domain.oracle_path is None:
+        return None
+    return parse_spec_file(domain.oracle_path)
 
 
 def parse_spec_file(path: str | os.PathLike[str]) -> Formula:
@@ -97,17 +101,11 @@ def resolve_domain(arg: str | os.PathLike[str] | Domain | None,
     return None
 
 
-def load_llm_graph(path: str | os.PathLike[str],
-                   domain: str | os.PathLike[str] | Domain | None = None) -> LoadedGraph:
-    """The sub-goal graph of an ``llm.json`` file (the union of its paths).
-
-    The domain is ``domain`` when given, else the record's ``domain`` key (resolved by
-    :func:`lgts.llm.load_llm_json`: a ``domain.toml`` beside the file, a shipped domain,
-    a relative path); a ``domain`` key that resolves to nothing is an error.
-    """
+def _llm_domain(path: Path, domain: str | os.PathLike[str] | Domain | None
+                ) -> tuple[Any, Domain | None]:
+    """An llm.json's record and its domain: ``domain`` when given, else the record's own."""
     from lgts.llm.record import load_llm_json
 
-    path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(2, "no such file", str(path))
     chosen = resolve_domain(domain)
@@ -116,6 +114,19 @@ def load_llm_graph(path: str | os.PathLike[str],
         chosen = record.checked_domain
     if chosen is None and record.domain:
         chosen = resolve_domain(record.domain)  # an unknown name: a did-you-mean error
+    return record, chosen
+
+
+def load_llm_graph(path: str | os.PathLike[str],
+                   domain: str | os.PathLike[str] | Domain | None = None) -> LoadedGraph:
+    """The sub-goal graph of an ``llm.json`` file (the union of its paths).
+
+    The domain is ``domain`` when given, else the record's ``domain`` key (resolved by
+    :func:`lgts.llm.load_llm_json`: a ``domain.toml`` beside the file, a shipped domain,
+    a relative path); a ``domain`` key that resolves to nothing is an error.
+    """
+    path = Path(path)
+    record, chosen = _llm_domain(path, domain)
     graph = record.graph(chosen)
     return LoadedGraph(graph, LLM_APPROACH, chosen, record=record, path=path)
 
@@ -143,6 +154,37 @@ def load_spec_graph(path: str | os.PathLike[str],
     return LoadedGraph(graph, SPEC_APPROACH, chosen, spec=spec, path=path)
 
 
+def load_oracle(path: str | os.PathLike[str],
+                domain: str | os.PathLike[str] | Domain | None = None) -> Formula | None:
+    """The oracle spec of the task of a graph file, without building its graph.
+
+    What ``load_graph(path, domain).oracle()`` returns, at the cost of parsing: a spec
+    file is its own oracle (it is not translated to a DFA); an ``llm.json``'s oracle is
+    its domain's ``oracle.ltlf`` (None when the domain has none).
+
+    Raises:
+        InputError: the file does not hold a graph (as :func:`load_graph`).
+        FileNotFoundError: there is no such file.
+
+    Examples:
+        >>> from lgts.resources import specs_dir
+        >>> llm = load_oracle(specs_dir() / "doorkey" / "llm.json")
+        >>> llm == load_oracle(specs_dir() / "doorkey" / "oracle.ltlf")
+        True
+    """
+    file = _graph_file(path)
+    if file.suffix.lower() == ".json":
+        return _domain_oracle(_llm_domain(file, domain)[1])
+    return parse_spec_file(file)
+
+
+def _graph_file(path: str | os.PathLike[str]) -> Path:
+    file = Path(path)
+    if file.is_dir():
+        raise InputError(f"{file}: is a directory, not an llm.json or an LTLf spec")
+    return file
+
+
 def load_graph(path: str | os.PathLike[str],
                domain: str | os.PathLike[str] | Domain | None = None) -> LoadedGraph:
     """The graph of an ``llm.json`` (``*.json``: LgTS) or of an LTLf spec (AgTS).
@@ -157,9 +199,7 @@ def load_graph(path: str | os.PathLike[str],
         >>> loaded.approach, loaded.graph.goal, loaded.domain.name
         ('agts', 'At(Green_Goal)', 'doorkey')
     """
-    file = Path(path)
-    if file.is_dir():
-        raise InputError(f"{file}: is a directory, not an llm.json or an LTLf spec")
+    file = _graph_file(path)
     if file.suffix.lower() == ".json":
         return load_llm_graph(file, domain)
     return load_spec_graph(file, domain)

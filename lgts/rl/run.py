@@ -429,7 +429,7 @@ def oracle_spec(config: RunConfig, directory: str | os.PathLike[str] | None = No
     Raises:
         InputError: the recorded spec is not a string or does not parse (naming the file).
     """
-    from lgts.loading import load_graph as load
+    from lgts.loading import load_oracle
 
     if directory is not None:
         path = Path(directory) / RUN_FILE
@@ -437,7 +437,7 @@ def oracle_spec(config: RunConfig, directory: str | os.PathLike[str] | None = No
         if isinstance(data, dict) and ORACLE_KEY in data:
             return _recorded_oracle(data[ORACLE_KEY], path)
     try:
-        return load(config.graph, config.domain).oracle()
+        return load_oracle(config.graph, config.domain)
     except (OSError, LgtsError):
         return None
 
