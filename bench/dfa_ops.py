@@ -36,11 +36,13 @@ the same answer.
 
     .venv/bin/python bench/dfa_ops.py                # about 5 minutes on 2 loaded cores
     .venv/bin/python bench/dfa_ops.py --reference    # plus the old algorithm (minutes)
+    .venv/bin/python bench/dfa_ops.py --only arbiter --runs 5   # medians of 5 fresh runs
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import resource
@@ -237,7 +239,14 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time the previous algorithm (whole product), once")
     parser.add_argument("--only", default="arbiter,corpus,deep",
                         help="comma-separated parts: arbiter, corpus, deep (default: all)")
+    parser.add_argument("--runs", type=int, default=1,
+                        help="fresh processes to run the benchmark in; above 1, only the "
+                        "median and range of each ratio over the runs are printed, and "
+                        "the targets are judged on the medians (default 1)")
+    parser.add_argument("--rows-json", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.runs > 1:
+        return several_runs(args)
     only = set(args.only.split(","))
     if shutil.which("mona") is None and only & {"arbiter", "corpus"}:
         print("the mona binary is missing (apt-get install mona): cannot run the pairs")
@@ -262,7 +271,7 @@ def main(argv: list[str] | None = None) -> int:
         with paused_gc():
             rows = operations(a, b, args.repeat, args.reference)
         for row in rows:
-            ops_rows.append((family, row))
+            ops_rows.append((family, how, row))
             tail = ""
             if args.reference:
                 tail = f" {row['reference']} | {'yes' if row['same'] else 'NO'} |"
@@ -289,16 +298,32 @@ def main(argv: list[str] | None = None) -> int:
             for depth, (states, cost) in ((1000, small), (10000, large)):
                 ratio = f"{large[1].cpu / small[1].cpu:.1f}" if depth == 10000 else ""
                 print(f"| `{op}` x {depth:,} `a` | {states} | {cost} | {ratio} |", flush=True)
+    if args.rows_json is not None:
+        write_rows(args.rows_json, ops_rows, reads)
+    print_targets(ops_rows, reads, deeps)
+    return 0
+
+
+def write_rows(path: Path, ops_rows: list, reads: list) -> None:
+    """The ratios and CPU times of a run, for :func:`several_runs`."""
+    rows = [{"family": family, "how": how, "op": row["op"], "ratio": row["ratio"],
+             "cpu": row["time"].cpu} for family, how, row in ops_rows]
+    rows += [{"family": family, "how": b.label, "op": "read-back", "ratio": None,
+              "cpu": b.read_back[2].cpu} for family, b in reads]
+    path.write_text(json.dumps(rows))
+
+
+def print_targets(ops_rows: list, reads: list, deeps: list) -> None:
     print("\n## targets (CPU seconds)")
     if ops_rows:
-        slowest = max(ops_rows, key=lambda item: item[1]["time"].cpu)
-        worst = max(ops_rows, key=lambda item: item[1]["ratio"])
+        slowest = max(ops_rows, key=lambda item: item[2]["time"].cpu)
+        worst = max(ops_rows, key=lambda item: item[2]["ratio"])
         print(f"- equivalence and inclusion with counterexample under 1 s: slowest "
-              f"{slowest[1]['time'].cpu:.3f} s ({slowest[0]}, {slowest[1]['op']}): "
-              f"{'met' if slowest[1]['time'].cpu < 1 else 'not met'}")
+              f"{slowest[2]['time'].cpu:.3f} s ({slowest[0]}, {slowest[2]['op']}): "
+              f"{'met' if slowest[2]['time'].cpu < 1 else 'not met'}")
         print(f"- under 0.2x the native translation of either operand: worst "
-              f"{worst[1]['ratio']:.3f}x ({worst[0]}, {worst[1]['op']}): "
-              f"{'met' if worst[1]['ratio'] < 0.2 else 'not met'}")
+              f"{worst[2]['ratio']:.3f}x ({worst[0]}, {worst[2]['op']}): "
+              f"{'met' if worst[2]['ratio'] < 0.2 else 'not met'}")
     for _, b in reads:
         read = b.read_back[2]
         print(f"- MONA read-back of {b.label}, {b.dfa.num_states} states, under 0.5 s: "
@@ -307,6 +332,64 @@ def main(argv: list[str] | None = None) -> int:
     for op, cost in deeps:
         print(f"- `{op}` x 10,000 under 5 s: {cost.cpu:.3f} s: "
               f"{'met' if cost.cpu < 5 else 'not met'}")
+
+
+def several_runs(args: argparse.Namespace) -> int:
+    """Run the benchmark in ``args.runs`` fresh processes; print each ratio's median.
+
+    One run's ratio rests on one translation of each operand (a second translation in
+    the same process would find the BDD manager's caches warm), so on a machine whose
+    speed drifts the ratio of a single run can swing by a fifth either way; the median
+    over fresh processes is the figure the targets are judged on.
+    """
+    import subprocess
+    import tempfile
+
+    print(f"# bench/dfa_ops.py {' '.join(sys.argv[1:])}")
+    print(f"load average {os.getloadavg()[0]:.1f} at the start; {args.runs} runs, each in a "
+          f"fresh process (operations: median of {args.repeat} in each)\n")
+    runs: list[list[dict]] = []
+    with tempfile.TemporaryDirectory() as folder:
+        for k in range(args.runs):
+            out = Path(folder) / f"run{k}.json"
+            command = [sys.executable, __file__, "--only", args.only, "--repeat",
+                       str(args.repeat), "--rows-json", str(out)]
+            done = subprocess.run(command, capture_output=True, text=True)
+            if done.returncode != 0:
+                print(done.stdout + done.stderr)
+                return done.returncode
+            runs.append(json.loads(out.read_text()))
+    print("| family | b built | operation | ratio: median | min - max | CPU s: median |")
+    print("|---|---|---|---|---|---|")
+    medians = []
+    for rows in zip(*runs):
+        first = rows[0]
+        cpu = statistics.median(r["cpu"] for r in rows)
+        if first["ratio"] is None:
+            medians.append((first, None, cpu))
+            continue
+        ratios = sorted(r["ratio"] for r in rows)
+        middle = statistics.median(ratios)
+        medians.append((first, middle, cpu))
+        print(f"| {first['family']} | {first['how']} | `{first['op']}` | {middle:.3f} | "
+              f"{ratios[0]:.3f} - {ratios[-1]:.3f} | {cpu:.3f} |")
+    print("\n## targets (medians over the runs; CPU seconds)")
+    ops = [(row, ratio, cpu) for row, ratio, cpu in medians if ratio is not None]
+    if ops:
+        slowest = max(ops, key=lambda item: item[2])
+        worst = max(ops, key=lambda item: item[1])
+        print(f"- equivalence and inclusion with counterexample under 1 s: slowest "
+              f"{slowest[2]:.3f} s ({slowest[0]['family']}, {slowest[0]['op']}): "
+              f"{'met' if slowest[2] < 1 else 'not met'}")
+        print(f"- under 0.2x the native translation of either operand: worst "
+              f"{worst[1]:.3f}x ({worst[0]['family']}, {worst[0]['how']}, {worst[0]['op']}): "
+              f"{'met' if worst[1] < 0.2 else 'not met'}")
+    for row, _, cpu in medians:
+        if row["ratio"] is None:
+            values = sorted(r["cpu"] for rows in zip(*runs) for r in rows
+                            if r["how"] == row["how"] and r["op"] == "read-back")
+            print(f"- MONA read-back of {row['how']} under 0.5 s: median {cpu:.3f} s "
+                  f"({values[0]:.3f} - {values[-1]:.3f}): {'met' if cpu < 0.5 else 'not met'}")
     return 0
 
 

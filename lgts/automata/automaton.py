@@ -508,6 +508,14 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     canonical BDDs of one manager), so checking them costs about one dictionary
     look-up per transition.
     """
+    with paused_gc():
+        # the search's structures die with its frame, before the collector is back on,
+        # so it does not scan them on its way out
+        return _search(a, b, op)
+
+
+def _search(a: Automaton, b: Automaton, op: ProductOp) -> Trace | None:
+    """The search of :func:`_shortest_difference` (run with the collector paused)."""
     accept = _OPS[op]
     a_accepting, b_accepting = a.accepting, b.accepting
     dead = _dead_pairs(a, b, op)
@@ -521,23 +529,22 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     parent: dict[tuple[int, int], tuple[tuple[int, int] | None, int, int]] = {}
     queue: deque[tuple[int, int]] = deque([start])
     first = True
-    with paused_gc():
-        while queue:
-            pair = queue.popleft()
-            p, q = pair
-            p_row, q_row = a_out[p], b_out[q]
-            row = rows.get(q)
-            if row is None:
-                row = rows[q] = _Row(q_row, false)
-            source = None if first else pair
-            first = False
-            for i, j, key in _successors(p_row, row, parent, false, skip, several):
-                if key in parent or dead(key):  # reached earlier in this row, or dead
-                    continue
-                parent[key] = (source, i, j)
-                if accept(key[0] in a_accepting, key[1] in b_accepting):
-                    return _trace(parent, key, a_out, b_out, start)
-                queue.append(key)
+    while queue:
+        pair = queue.popleft()
+        p, q = pair
+        p_row, q_row = a_out[p], b_out[q]
+        row = rows.get(q)
+        if row is None:
+            row = rows[q] = _Row(q_row, false)
+        source = None if first else pair
+        first = False
+        for i, j, key in _successors(p_row, row, parent, false, skip, several):
+            if key in parent or dead(key):  # reached earlier in this row, or dead
+                continue
+            parent[key] = (source, i, j)
+            if accept(key[0] in a_accepting, key[1] in b_accepting):
+                return _trace(parent, key, a_out, b_out, start)
+            queue.append(key)
     return None
 
 
