@@ -245,6 +245,9 @@ def main(argv: list[str] | None = None) -> int:
                         "the targets are judged on the medians (default 1)")
     parser.add_argument("--rows-json", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.runs < 1 or (args.runs > 1 and args.reference):
+        parser.error(f"--runs must be at least 1, got {args.runs}" if args.runs < 1 else
+                     "--reference times the old algorithm once: use it without --runs")
     if args.runs > 1:
         return several_runs(args)
     only = set(args.only.split(","))
@@ -299,17 +302,19 @@ def main(argv: list[str] | None = None) -> int:
                 ratio = f"{large[1].cpu / small[1].cpu:.1f}" if depth == 10000 else ""
                 print(f"| `{op}` x {depth:,} `a` | {states} | {cost} | {ratio} |", flush=True)
     if args.rows_json is not None:
-        write_rows(args.rows_json, ops_rows, reads)
+        write_rows(args.rows_json, ops_rows, reads, deeps)
     print_targets(ops_rows, reads, deeps)
     return 0
 
 
-def write_rows(path: Path, ops_rows: list, reads: list) -> None:
+def write_rows(path: Path, ops_rows: list, reads: list, deeps: list) -> None:
     """The ratios and CPU times of a run, for :func:`several_runs`."""
     rows = [{"family": family, "how": how, "op": row["op"], "ratio": row["ratio"],
              "cpu": row["time"].cpu} for family, how, row in ops_rows]
     rows += [{"family": family, "how": b.label, "op": "read-back", "ratio": None,
               "cpu": b.read_back[2].cpu} for family, b in reads]
+    rows += [{"family": "deep", "how": f"{op} x 10,000", "op": "translation", "ratio": None,
+              "cpu": cost.cpu} for op, cost in deeps]
     path.write_text(json.dumps(rows))
 
 
@@ -335,12 +340,12 @@ def print_targets(ops_rows: list, reads: list, deeps: list) -> None:
 
 
 def several_runs(args: argparse.Namespace) -> int:
-    """Run the benchmark in ``args.runs`` fresh processes; print each ratio's median.
+    """Run the benchmark in ``args.runs`` fresh processes; print each figure's median.
 
     One run's ratio rests on one translation of each operand (a second translation in
     the same process would find the BDD manager's caches warm), so on a machine whose
     speed drifts the ratio of a single run can swing by a fifth either way; the median
-    over fresh processes is the figure the targets are judged on.
+    over fresh processes is the figure every target is judged on here.
     """
     import subprocess
     import tempfile
@@ -348,48 +353,56 @@ def several_runs(args: argparse.Namespace) -> int:
     print(f"# bench/dfa_ops.py {' '.join(sys.argv[1:])}")
     print(f"load average {os.getloadavg()[0]:.1f} at the start; {args.runs} runs, each in a "
           f"fresh process (operations: median of {args.repeat} in each)\n")
-    runs: list[list[dict]] = []
+    runs: list[dict[tuple[str, str, str], dict]] = []
     with tempfile.TemporaryDirectory() as folder:
         for k in range(args.runs):
             out = Path(folder) / f"run{k}.json"
             command = [sys.executable, __file__, "--only", args.only, "--repeat",
                        str(args.repeat), "--rows-json", str(out)]
             done = subprocess.run(command, capture_output=True, text=True)
-            if done.returncode != 0:
+            if done.returncode != 0 or not out.is_file():
                 print(done.stdout + done.stderr)
-                return done.returncode
-            runs.append(json.loads(out.read_text()))
-    print("| family | b built | operation | ratio: median | min - max | CPU s: median |")
-    print("|---|---|---|---|---|---|")
-    medians = []
-    for rows in zip(*runs):
-        first = rows[0]
-        cpu = statistics.median(r["cpu"] for r in rows)
-        if first["ratio"] is None:
-            medians.append((first, None, cpu))
-            continue
-        ratios = sorted(r["ratio"] for r in rows)
-        middle = statistics.median(ratios)
-        medians.append((first, middle, cpu))
-        print(f"| {first['family']} | {first['how']} | `{first['op']}` | {middle:.3f} | "
-              f"{ratios[0]:.3f} - {ratios[-1]:.3f} | {cpu:.3f} |")
-    print("\n## targets (medians over the runs; CPU seconds)")
-    ops = [(row, ratio, cpu) for row, ratio, cpu in medians if ratio is not None]
+                return done.returncode or 1
+            runs.append({(r["family"], r["how"], r["op"]): r
+                         for r in json.loads(out.read_text())})
+    keys = list(runs[0])
+    if any(list(run) != keys for run in runs):
+        print("the runs measured different rows:", [sorted(run) for run in runs])
+        return 1
+    if not keys:
+        print(f"nothing measured (--only {args.only})")
+        return 1
+    figures = {key: (statistics.median(run[key]["cpu"] for run in runs),
+                     sorted(run[key]["cpu"] for run in runs),
+                     None if runs[0][key]["ratio"] is None
+                     else sorted(run[key]["ratio"] for run in runs)) for key in keys}
+    ops = [key for key in keys if figures[key][2] is not None]
     if ops:
-        slowest = max(ops, key=lambda item: item[2])
-        worst = max(ops, key=lambda item: item[1])
+        print("| family | b built | operation | ratio: median | min - max | CPU s: median |")
+        print("|---|---|---|---|---|---|")
+        for key in ops:
+            cpu, _, ratios = figures[key]
+            assert ratios is not None
+            print(f"| {key[0]} | {key[1]} | `{key[2]}` | {statistics.median(ratios):.3f} | "
+                  f"{ratios[0]:.3f} - {ratios[-1]:.3f} | {cpu:.3f} |")
+    print("\n## targets (medians over the runs; CPU seconds)")
+    if ops:
+        slowest = max(ops, key=lambda key: figures[key][0])
+        worst = max(ops, key=lambda key: statistics.median(figures[key][2] or [0.0]))
+        cpu, ratio = figures[slowest][0], statistics.median(figures[worst][2] or [0.0])
         print(f"- equivalence and inclusion with counterexample under 1 s: slowest "
-              f"{slowest[2]:.3f} s ({slowest[0]['family']}, {slowest[0]['op']}): "
-              f"{'met' if slowest[2] < 1 else 'not met'}")
+              f"{cpu:.3f} s ({', '.join(slowest)}): {'met' if cpu < 1 else 'not met'}")
         print(f"- under 0.2x the native translation of either operand: worst "
-              f"{worst[1]:.3f}x ({worst[0]['family']}, {worst[0]['how']}, {worst[0]['op']}): "
-              f"{'met' if worst[1] < 0.2 else 'not met'}")
-    for row, _, cpu in medians:
-        if row["ratio"] is None:
-            values = sorted(r["cpu"] for rows in zip(*runs) for r in rows
-                            if r["how"] == row["how"] and r["op"] == "read-back")
-            print(f"- MONA read-back of {row['how']} under 0.5 s: median {cpu:.3f} s "
-                  f"({values[0]:.3f} - {values[-1]:.3f}): {'met' if cpu < 0.5 else 'not met'}")
+              f"{ratio:.3f}x ({', '.join(worst)}): {'met' if ratio < 0.2 else 'not met'}")
+    for key in keys:
+        cpu, values, _ = figures[key]
+        limit = {"read-back": 0.5, "translation": 5.0}.get(key[2])
+        if limit is None:
+            continue
+        what = (f"MONA read-back of {key[1]}" if key[2] == "read-back"
+                else f"`{key[1].split()[0]}` x 10,000")
+        print(f"- {what} under {limit:g} s: median {cpu:.3f} s ({values[0]:.3f} - "
+              f"{values[-1]:.3f}): {'met' if cpu < limit else 'not met'}")
     return 0
 
 

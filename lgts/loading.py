@@ -62,13 +62,9 @@ class LoadedGraph:
         """The oracle spec of the task: the spec itself, else the domain's ``oracle.ltlf``."""
         if self.spec is not None:
             return self.spec
-        return _domain_oracle(self.domain)
-
-
-def _domain_oracle(domain: Domain | None) -> Formula | None:
-    if domain is None or domain.oracle_path is None:
-        return None
-    return parse_spec_file(domain.oracle_path)
+        if self.domain is None or self.domain.oracle_path is None:
+            return None
+        return parse_spec_file(self.domain.oracle_path)
 
 
 def parse_spec_file(path: str | os.PathLike[str]) -> Formula:
@@ -101,22 +97,6 @@ def resolve_domain(arg: str | os.PathLike[str] | Domain | None,
     return None
 
 
-def _llm_domain(path: Path, domain: str | os.PathLike[str] | Domain | None
-                ) -> tuple[Any, Domain | None]:
-    """An llm.json's record and its domain: ``domain`` when given, else the record's own."""
-    from lgts.llm.record import load_llm_json
-
-    if not path.is_file():
-        raise FileNotFoundError(2, "no such file", str(path))
-    chosen = resolve_domain(domain)
-    record = load_llm_json(path, domain=chosen)
-    if chosen is None:
-        chosen = record.checked_domain
-    if chosen is None and record.domain:
-        chosen = resolve_domain(record.domain)  # an unknown name: a did-you-mean error
-    return record, chosen
-
-
 def load_llm_graph(path: str | os.PathLike[str],
                    domain: str | os.PathLike[str] | Domain | None = None) -> LoadedGraph:
     """The sub-goal graph of an ``llm.json`` file (the union of its paths).
@@ -125,8 +105,17 @@ def load_llm_graph(path: str | os.PathLike[str],
     :func:`lgts.llm.load_llm_json`: a ``domain.toml`` beside the file, a shipped domain,
     a relative path); a ``domain`` key that resolves to nothing is an error.
     """
+    from lgts.llm.record import load_llm_json
+
     path = Path(path)
-    record, chosen = _llm_domain(path, domain)
+    if not path.is_file():
+        raise FileNotFoundError(2, "no such file", str(path))
+    chosen = resolve_domain(domain)
+    record = load_llm_json(path, domain=chosen)
+    if chosen is None:
+        chosen = record.checked_domain
+    if chosen is None and record.domain:
+        chosen = resolve_domain(record.domain)  # an unknown name: a did-you-mean error
     graph = record.graph(chosen)
     return LoadedGraph(graph, LLM_APPROACH, chosen, record=record, path=path)
 
@@ -156,26 +145,36 @@ def load_spec_graph(path: str | os.PathLike[str],
 
 def load_oracle(path: str | os.PathLike[str],
                 domain: str | os.PathLike[str] | Domain | None = None) -> Formula | None:
-    """The oracle spec of the task of a graph file, without building its graph.
+    """The oracle spec of the task of a graph file, without translating a spec to a DFA.
 
-    What ``load_graph(path, domain).oracle()`` returns, at the cost of parsing: a spec
-    file is its own oracle (it is not translated to a DFA); an ``llm.json``'s oracle is
-    its domain's ``oracle.ltlf`` (None when the domain has none).
+    What ``load_graph(path, domain).oracle()`` returns, with the same errors for the
+    same files, except where the translation itself fails: a spec is not translated,
+    so a spec whose DFA gives no sub-goal graph (one that accepts no trace, say) is its
+    own oracle here. An ``llm.json``
+    is read as :func:`load_llm_graph` reads it (its graph is the union of its paths,
+    which costs little), and its oracle is its domain's ``oracle.ltlf`` (None when the
+    domain has none); a spec's domain is resolved as :func:`load_spec_graph` resolves
+    it, and the spec itself is the oracle.
 
     Raises:
-        InputError: the file does not hold a graph (as :func:`load_graph`).
+        InputError: the file does not hold a graph, or the domain is not one (as
+            :func:`load_graph`).
         FileNotFoundError: there is no such file.
 
     Examples:
         >>> from lgts.resources import specs_dir
-        >>> llm = load_oracle(specs_dir() / "doorkey" / "llm.json")
-        >>> llm == load_oracle(specs_dir() / "doorkey" / "oracle.ltlf")
+        >>> from lgts.logic import parse_file
+        >>> oracle = load_oracle(specs_dir() / "doorkey_synonyms" / "llm.json")
+        >>> oracle == parse_file(specs_dir() / "doorkey_synonyms" / "oracle.ltlf")
         True
     """
     file = _graph_file(path)
     if file.suffix.lower() == ".json":
-        return _domain_oracle(_llm_domain(file, domain)[1])
-    return parse_spec_file(file)
+        return load_llm_graph(file, domain).oracle()
+    spec = parse_spec_file(file)
+    sibling = file.parent / "domain.toml"
+    resolve_domain(domain, sibling if sibling.is_file() else None)  # errors as load_graph's
+    return spec
 
 
 def _graph_file(path: str | os.PathLike[str]) -> Path:

@@ -58,14 +58,50 @@ def test_an_answer_without_a_domain_has_no_oracle(tmp_path):
     assert load_oracle(file) is None
 
 
-def test_bad_graph_files_are_errors_as_when_loading_the_graph(tmp_path):
-    with pytest.raises(InputError, match="is a directory"):
-        load_oracle(tmp_path)
-    with pytest.raises(FileNotFoundError):
-        load_oracle(tmp_path / "missing.ltlf")
-    with pytest.raises(FileNotFoundError):
-        load_oracle(tmp_path / "missing.json")
-    bad = tmp_path / "bad.ltlf"
-    bad.write_text("F(a &")
-    with pytest.raises(InputError, match="bad.ltlf"):
-        load_oracle(bad)
+def _answer_with(tmp_path, **changes):
+    record = json.loads((specs_dir() / "doorkey" / "llm.json").read_text())
+    record.update(changes)
+    file = tmp_path / "llm.json"
+    file.write_text(json.dumps(record))
+    return file
+
+
+def _bad_files(tmp_path):
+    """(name, path, domain) of graph files that load_graph refuses."""
+    bad_spec = tmp_path / "bad.ltlf"
+    bad_spec.write_text("F(a &")
+    spec = specs_dir() / "doorkey" / "oracle.ltlf"
+    answer = specs_dir() / "doorkey" / "llm.json"
+    mixed = json.loads(answer.read_text())["paths"]
+    mixed[1] = mixed[1][1:]  # a path that starts elsewhere
+    return [
+        ("a directory", tmp_path, None),
+        ("a missing spec", tmp_path / "missing.ltlf", None),
+        ("a missing answer", tmp_path / "missing.json", None),
+        ("a spec that does not parse", bad_spec, None),
+        ("an unknown domain for a spec", spec, "doorky"),
+        ("an unknown domain for an answer", answer, "doorky"),
+        ("an answer whose domain key is unknown", _answer_with(tmp_path, domain="doorky"), None),
+        ("paths that do not fit the domain key",
+         _answer_with(tmp_path, domain=str(specs_dir() / "search_rescue")), None),
+        ("paths that do not fit the domain argument", answer, "search_rescue"),
+        ("paths from different starts without a domain", _answer_with(
+            tmp_path, domain=None, paths=mixed), None),
+    ]
+
+
+def test_bad_graph_files_are_the_errors_of_loading_the_graph(tmp_path):
+    for name, path, domain in _bad_files(tmp_path):
+        with pytest.raises((InputError, FileNotFoundError)) as graph_error:
+            load_graph(path, domain)
+        with pytest.raises(type(graph_error.value)) as oracle_error:
+            load_oracle(path, domain)
+        assert str(oracle_error.value) == str(graph_error.value), name
+
+
+def test_a_spec_without_a_sub_goal_graph_is_still_its_own_oracle(tmp_path):
+    path = tmp_path / "empty.ltlf"
+    path.write_text("F a & G !a\n")
+    with pytest.raises(InputError):
+        load_graph(path)
+    assert load_oracle(path) == parse_file(path)
