@@ -71,6 +71,7 @@ from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CURVE_COLUMNS,
     CURVES_FILE,
+    EVALUATED_CHAIN_KEY,
     POLICIES_DIR,
     RESULT_FILE,
     RUN_FILE,
@@ -589,6 +590,7 @@ class PolicyRun:
         data = result_dict(result, approach=self.config.approach, env=self.config.env,
                            graph=self.config.graph, seed=self.config.seed, success_rate=rate,
                            spec_success_rate=spec_rate)
+        data[EVALUATED_CHAIN_KEY] = [graph.start, graph.goal] if evaluation is not None else []
         write_json(self.directory / RESULT_FILE, data)
         write_json(self.directory / STATS_FILE, {
             "wall_s": wall,
@@ -687,6 +689,7 @@ def evaluate_saved_run(
     result = read_json(result_path)
     result["success_rate"] = evaluation.success_rate
     result["spec_success_rate"] = evaluation.spec_success_rate
+    result[EVALUATED_CHAIN_KEY] = [run.graph.start, run.graph.goal]
     if write:
         write_json(result_path, result)
         stats_path = directory / STATS_FILE

@@ -82,6 +82,42 @@ class ChainEvaluation:
                 "deterministic": self.deterministic}
 
 
+def budget_chain(graph: SubgoalGraph, success: Mapping[Edge, float | None]
+                 ) -> list[str] | None:
+    """The path a curriculum run that did not converge is evaluated on.
+
+    Such a run has no learned chain, but it has policies: the edges it trained, each
+    with the success rate its policy last reported in training (``success``; None or
+    absent: never trained, no policy). Of the start-to-goal paths of ``graph`` whose
+    every edge has a policy, the one whose product of those rates is highest (the
+    chained success if edges succeeded independently), and of equal products the first
+    of :meth:`SubgoalGraph.paths`. None when every path has an edge without a policy:
+    then no agent can be put together for the task.
+
+    Examples:
+        >>> from lgts.graphs import SubgoalGraph
+        >>> g = SubgoalGraph.from_paths([["s", "a", "t"], ["s", "b", "t"]])
+        >>> budget_chain(g, {("s", "a"): 1.0, ("a", "t"): 0.2, ("s", "b"): 0.5,
+        ...                  ("b", "t"): 0.5})
+        ['s', 'b', 't']
+        >>> budget_chain(g, {("s", "a"): 1.0, ("s", "b"): 0.5}) is None
+        True
+    """
+    best: list[str] | None = None
+    best_score = -1.0
+    for path in graph.paths():
+        score = 1.0
+        for edge in zip(path, path[1:]):
+            rate = success.get(edge)
+            if rate is None:
+                break
+            score *= rate
+        else:
+            if score > best_score:
+                best, best_score = path, score
+    return best
+
+
 def evaluate_chain(
     env: gym.Env | Callable[[], gym.Env],
     graph: SubgoalGraph,

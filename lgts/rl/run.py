@@ -48,13 +48,14 @@ from lgts.errors import InputError, LgtsError
 from lgts.graphs.subgoal import Edge, SubgoalGraph, edge_name
 from lgts.io import atomic_write, read_json, write_json
 from lgts.logic.formula import Formula
-from lgts.rl.evaluate import DEFAULT_EPISODES, ChainEvaluation, evaluate_chain
+from lgts.rl.evaluate import DEFAULT_EPISODES, ChainEvaluation, budget_chain, evaluate_chain
 from lgts.rl.integrity import acquire, reading, release
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CHECKPOINT_FORMAT,
     CURVE_COLUMNS,
     CURVES_FILE,
+    EVALUATED_CHAIN_KEY,
     POLICIES_DIR,
     RESULT_FILE,
     RUN_FILE,
@@ -285,8 +286,11 @@ class TrainingRun:
         """Save the policies, evaluate the chain, write ``result.json`` and ``stats.json``.
 
         Returns:
-            The result dict (``success_rate``: the chained evaluation's, when the run
-            converged and ``eval_episodes > 0``; 0.0 when it did not converge).
+            The result dict. ``success_rate`` is the chained evaluation's (when
+            ``eval_episodes > 0``): of the learned chain when the run converged, else of
+            the path its policies do best on (:func:`~lgts.rl.evaluate.budget_chain`;
+            ``evaluated_chain`` names the path evaluated); 0.0, with no evaluation, when
+            the run did not converge and some edge of every path was never trained.
         """
         teacher = self._teacher()
         wall = self.elapsed()
@@ -297,11 +301,13 @@ class TrainingRun:
         evaluation: ChainEvaluation | None = None
         rate: float | None = None
         spec_rate: float | None = None
-        if result.converged and self.config.eval_episodes > 0:
+        evaluated = list(result.chain) if result.converged else budget_chain(
+            self.graph, {r.edge: r.success_rate for r in result.edges})
+        if evaluated and self.config.eval_episodes > 0:
             policies = {edge: EdgePolicy(self.student.model(edge),
                                          deterministic=self.config.eval_deterministic)
-                        for edge in result.chain_edges}
-            evaluation = evaluate_chain(self.make_env, self.graph, result.chain, policies,
+                        for edge in zip(evaluated, evaluated[1:])}
+            evaluation = evaluate_chain(self.make_env, self.graph, evaluated, policies,
                                         episodes=self.config.eval_episodes,
                                         horizon=self.config.horizon, seed=self.eval_seed,
                                         spec=oracle_spec(self.config, self.directory))
@@ -312,6 +318,7 @@ class TrainingRun:
         data = result_dict(result, approach=self.config.approach, env=self.config.env,
                            graph=self.config.graph, seed=self.config.seed, success_rate=rate,
                            spec_success_rate=spec_rate)
+        data[EVALUATED_CHAIN_KEY] = list(evaluated or []) if evaluation is not None else []
         write_json(self.directory / RESULT_FILE, data)
         chain = self.student.chain_stats()
         write_json(self.directory / STATS_FILE, {
@@ -459,6 +466,21 @@ def run_file(config: RunConfig, graph: SubgoalGraph) -> dict[str, Any]:
             ORACLE_KEY: None if spec is None else to_string(spec)}
 
 
+def _last_success(directory: Path) -> dict[Edge, float]:
+    """The success rate each trained edge last reported, read from ``curves.csv``."""
+    path = directory / CURVES_FILE
+    last: dict[Edge, float] = {}
+    with reading(path, "curves file"):
+        with path.open(newline="", encoding="utf-8") as handle:
+            for line, row in enumerate(csv.DictReader(handle), start=2):
+                try:
+                    last[(row["src"], row["dst"])] = float(row["success_rate"])
+                except (KeyError, TypeError, ValueError):
+                    raise InputError(f"line {line}: not a row of {', '.join(CURVE_COLUMNS)}"
+                                     ) from None
+    return last
+
+
 def _recorded_oracle(text: object, path: Path) -> Formula | None:
     from lgts.logic import parse
 
@@ -513,12 +535,15 @@ def evaluate_run(
     with reading(result_path, "result file"):
         if not isinstance(result, dict):
             raise InputError(f"not a result (a JSON object), got {type(result).__name__}")
-        chain = list(result.get("chain") or [])
+        chain = list(result.get("chain") or result.get(EVALUATED_CHAIN_KEY) or [])
         if not all(isinstance(node, str) for node in chain):
             raise InputError(f"'chain' must be a list of node names, got {chain!r}")
+    if not chain:  # a run that did not converge, finished before runs named the path
+        chain = budget_chain(graph, _last_success(directory)) or []
     if not chain:
-        raise InputError(f"{directory}: the run did not reach the goal; there is no chain "
-                         "to evaluate")
+        raise InputError(f"{directory}: the run did not reach the goal, and every path to "
+                         "it has an edge that was never trained: there is no chain to "
+                         "evaluate")
     configure_torch(config.threads)
     index = {edge: i for i, edge in enumerate(graph.edges)}
     det = config.eval_deterministic if deterministic is None else bool(deterministic)
@@ -544,6 +569,7 @@ def evaluate_run(
                                     spec=oracle_spec(config, directory))
         result["success_rate"] = evaluation.success_rate
         result["spec_success_rate"] = evaluation.spec_success_rate
+        result[EVALUATED_CHAIN_KEY] = chain
         if write:
             write_json(result_path, result)
             stats_path = directory / STATS_FILE

@@ -40,6 +40,8 @@ RUN_FILE = "run.json"
 RESULT_FILE = "result.json"
 CURVES_FILE = "curves.csv"
 STATS_FILE = "stats.json"
+#: the key of ``result.json`` that names the path the final evaluation ran ([] if none)
+EVALUATED_CHAIN_KEY = "evaluated_chain"
 CHECKPOINT_DIR = "checkpoint"
 STATE_FILE = "state.json"
 POLICIES_DIR = "policies"

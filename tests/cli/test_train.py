@@ -19,7 +19,7 @@ CHAINED = [[OUT, "!Holding(Key_1)", K2]]
 TRIVIAL = [[OUT, "!Holding(Key_1)", "!Unlocked(Door)"]]
 SMALL = small(eval_episodes=5)
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "spec_success_rate", "chain", "edges"}
+          "spec_success_rate", "chain", "edges", "evaluated_chain"}
 
 
 def main(*args):
@@ -170,11 +170,12 @@ def test_evaluate_writes_the_success_rate(run_lgts, finished_run):
 def test_evaluate_refuses_what_it_cannot_evaluate(run_lgts, tmp_path):
     status, _, err = run_lgts("evaluate", tmp_path)
     assert status == 2 and "not a run directory" in err
-    graph = write_llm(tmp_path / "llm.json", CHAINED)
+    # within 300 interactions the last edge is never trained: no policy on the path
+    graph = write_llm(tmp_path / "llm.json", [TRIVIAL[0] + [K2]])
     assert run_lgts("train", *SMALL, "--graph", graph, "--budget", 300,
                     "--out", tmp_path / "run")[0] == 1
     status, _, err = run_lgts("evaluate", tmp_path / "run")
-    assert status == 2 and "did not reach the goal" in err
+    assert status == 2 and "did not reach the goal" in err and "never trained" in err
 
 
 GROUPS = {

@@ -18,7 +18,7 @@ from lgts.rl.student import ppo_settings
 
 SMALL_PPO = {"n_steps": 32, "batch_size": 64, "n_epochs": 2}
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "spec_success_rate", "chain", "edges"}
+          "spec_success_rate", "chain", "edges", "evaluated_chain"}
 ORACLE = str(specs_dir() / "doorkey" / "oracle.ltlf")
 LLM = str(specs_dir() / "doorkey" / "llm.json")
 GRAPH = {"lgts": LLM, "agts": ORACLE, "lfs": ORACLE, "tscl": ORACLE, "agrs": ORACLE,

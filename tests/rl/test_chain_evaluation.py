@@ -7,7 +7,7 @@ import pytest
 import lgts.envs
 from lgts.errors import InputError
 from lgts.graphs import SubgoalGraph
-from lgts.rl.evaluate import ChainEvaluation, evaluate_chain
+from lgts.rl.evaluate import ChainEvaluation, budget_chain, evaluate_chain
 from tests.envs.walking import FORWARD, LEFT, PICKUP, TOGGLE, plan
 
 OUT, K2, DOOR, GOAL = "At(OutsideRoom)", "Holding(Key_2)", "Unlocked(Door)", "At(Green_Goal)"
@@ -90,3 +90,16 @@ def test_spec_success_checks_the_whole_label_trace(graph):
     assert result.success_rate == 1.0 and result.spec_success_rate == 0.0
     without = evaluate_chain(env, short, [OUT, K2, DOOR], solution(env), episodes=2)
     assert without.spec_success_rate is None and without.spec_successes is None
+
+
+def test_a_budget_chain_is_the_trained_path_with_the_best_product_of_success():
+    g = SubgoalGraph.from_paths([["s", "a", "t"], ["s", "b", "t"], ["s", "a", "b", "t"]])
+    rates = {("s", "a"): 0.9, ("a", "t"): 0.3, ("s", "b"): 0.5, ("b", "t"): 0.5,
+             ("a", "b"): 1.0}
+    assert budget_chain(g, rates) == ["s", "a", "b", "t"]  # 0.45 beats 0.27 and 0.25
+    rates[("a", "b")] = None  # never trained: no policy
+    assert budget_chain(g, rates) == ["s", "a", "t"]
+    tie = {**rates, ("s", "a"): 0.5, ("a", "t"): 0.5}  # 0.25 on both paths
+    assert budget_chain(g, tie) == ["s", "a", "t"]  # of equal products, the first path
+    assert budget_chain(g, {("s", "a"): 1.0, ("s", "b"): 1.0, ("a", "b"): 1.0}) is None
+    assert budget_chain(g, {e: 0.0 for e in g.edges}) == g.paths()[0]  # zero is measured too

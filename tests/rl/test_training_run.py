@@ -7,6 +7,7 @@ import pytest
 
 from lgts.errors import InputError, UnknownNameError
 from lgts.io import read_json
+from lgts.rl.evaluate import budget_chain
 from lgts.rl.run import TrainingRun, evaluate_run
 from lgts.rl.rundir import RunConfig, policy_file, read_curves, read_run
 
@@ -16,7 +17,7 @@ OUT, K2 = "At(OutsideRoom)", "Holding(Key_2)"
 PATHS = [[OUT, "!Holding(Key_1)", "!Unlocked(Door)", K2]]
 SMALL_PPO = {"n_steps": 32, "batch_size": 64, "n_epochs": 2}
 SCHEMA = {"approach", "env", "graph", "seed", "converged", "interactions", "success_rate",
-          "spec_success_rate", "chain", "edges"}
+          "spec_success_rate", "chain", "edges", "evaluated_chain"}
 
 
 @pytest.fixture
@@ -65,8 +66,12 @@ def test_a_run_learns_chains_evaluates_and_lays_out_its_directory(llm_json, tmp_
     # chaining steps are counted: the third edge's resets run two chained edges
     chain_attempts, _, _ = run.student.chain_stats()[("!Unlocked(Door)", K2)]
     assert chain_attempts > 0
-    assert not data["converged"] and data["chain"] == [] and data["success_rate"] == 0.0
+    assert not data["converged"] and data["chain"] == []
     assert edges[("!Unlocked(Door)", K2)]["status"] == "active"
+    # every edge of the path has a policy: the run is evaluated on it at the budget
+    assert data["evaluated_chain"] == PATHS[0]
+    evaluation = read_json(out / "stats.json")["evaluation"]
+    assert evaluation["episodes"] == 5 and data["success_rate"] == evaluation["success_rate"]
     # the directory
     names = {p.name for p in out.iterdir()}
     assert names == {"run.json", "checkpoint", "curves.csv", "policies", "result.json",
@@ -142,6 +147,30 @@ def test_evaluate_run_needs_a_finished_run_with_a_chain(llm_json, tmp_path):
     with pytest.raises(InputError, match="has not finished"):
         evaluate_run(out)
     data = TrainingRun.open(out).run()
+    # the last edge was never trained: no policy on the only path, nothing to evaluate
+    assert data["edges"][-1]["interactions"] == 0
     assert not data["converged"] and data["success_rate"] == 0.0
-    with pytest.raises(InputError, match="did not reach the goal"):
+    assert data["evaluated_chain"] == [] and read_json(out / "stats.json")["evaluation"] is None
+    with pytest.raises(InputError, match="did not reach the goal.*never trained"):
         evaluate_run(out)
+
+
+def test_a_run_that_did_not_converge_is_evaluated_again_on_the_same_path(llm_json, tmp_path):
+    out = tmp_path / "run"
+    data = TrainingRun.create(out, config(llm_json, budget=4000)).run()
+    assert not data["converged"]
+    rates = {}
+    for row in read_curves(out):
+        rates[(row["src"], row["dst"])] = float(row["success_rate"])
+    chain = data["evaluated_chain"]
+    assert chain == budget_chain(read_run(out)[1], rates) == PATHS[0]
+    first = read_json(out / "stats.json")["evaluation"]
+    assert first["episodes"] == 5 and first["success_rate"] == data["success_rate"]
+    # evaluated again, the same path and seed give the same success; a run finished
+    # before result.json named the path gets it from curves.csv
+    result = read_json(out / "result.json")
+    del result["evaluated_chain"]
+    (out / "result.json").write_text(json.dumps(result))
+    evaluation, again = evaluate_run(out)
+    assert again["evaluated_chain"] == chain and evaluation.to_dict() == first
+    assert read_json(out / "result.json") == data
