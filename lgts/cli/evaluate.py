@@ -1,8 +1,9 @@
 """``lgts evaluate``: the chained success rate of a finished training run.
 
-Loads the policies of the run's chain from ``DIR/policies``, runs them from the start
-state for K episodes and writes the success rate into ``DIR/result.json`` (and the
-details into ``DIR/stats.json``), atomically. torch is imported inside ``_run``.
+Loads the policies of the run's chain from ``DIR/policies`` (for a run that spent its
+budget, of the trained path its policies do best on), runs them from the start state for
+K episodes and writes the success rate into ``DIR/result.json`` (and the details into
+``DIR/stats.json``), atomically. torch is imported inside ``_run``.
 """
 
 from __future__ import annotations
@@ -23,9 +24,12 @@ def register(sub: Any) -> None:
         description=(
             "Run the learned policies of DIR's chain from the environment's start state "
             "for K episodes; store the fraction that reaches the goal as success_rate "
-            "in DIR/result.json."
+            "in DIR/result.json. A run that spent its budget without reaching the goal is "
+            "evaluated on the start-to-goal path whose edges all have a trained policy "
+            "and whose product of their last training success rates is highest."
         ),
-        epilog="Exit status: 0 evaluated, 2 bad input (not a finished run, no chain).",
+        epilog=("Exit status: 0 evaluated, 2 bad input (not a finished run, or no path with "
+                "a trained policy on every edge)."),
     )
     p.add_argument("directory", metavar="DIR", help="a run directory of lgts train")
     from lgts.cli._common import int_option, seed_option
@@ -49,7 +53,9 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(evaluation.to_dict(), indent=2))
         return 0
     mode = "most likely actions" if evaluation.deterministic else "sampled actions"
-    print(f"chain: {' -> '.join(result['chain'])}")
+    chain = result.get("evaluated_chain") or result["chain"]
+    what = "chain" if result.get("converged") else "best trained path (the run spent its budget)"
+    print(f"{what}: {' -> '.join(chain)}")
     print(f"success rate: {evaluation.success_rate:.3f} ({evaluation.successes}/"
           f"{evaluation.episodes} episodes, {mode}, seed {evaluation.seed})")
     if evaluation.spec_success_rate is not None:

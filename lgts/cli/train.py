@@ -277,6 +277,15 @@ def format_run(data: dict[str, Any], run: Any, directory: Path) -> str:
                          f"{data['spec_success_rate']:.3f}")
     elif data["converged"]:
         lines.append(f"success rate (chained estimate): {data['success_rate']:.3f}")
+    elif data.get("evaluated_chain"):
+        lines.append(f"success rate at the budget (chained, {k} episodes, on the best trained "
+                     f"path {' -> '.join(data['evaluated_chain'])}): {data['success_rate']:.3f}")
+        if data.get("spec_success_rate") is not None:
+            lines.append(f"spec success rate (oracle accepts the trace): "
+                         f"{data['spec_success_rate']:.3f}")
+    else:
+        lines.append("success rate: 0 (no agent: every path to the goal has an edge that was "
+                     "never trained)")
     lines.append(f"wall-clock time: {run.wall_s:,.0f} s")
     lines.append(f"run directory: {directory}")
     return "\n".join(lines)

@@ -64,6 +64,7 @@ def test_smoke_run_on_the_shipped_graph(run_lgts, tmp_path):
     assert (out / "curves.csv").read_text().count("\n") == 1 + 3
     assert (out / "checkpoint" / "state.json").is_file()
     assert "converged: no (budget)" in stdout and "interactions: 3,072" in stdout
+    assert "success rate: 0 (no agent" in stdout and data["evaluated_chain"] == []
     assert read_json(out / "run.json")["config"]["env_kwargs"] == {"size": 7}
 
 
@@ -176,6 +177,22 @@ def test_evaluate_refuses_what_it_cannot_evaluate(run_lgts, tmp_path):
                     "--out", tmp_path / "run")[0] == 1
     status, _, err = run_lgts("evaluate", tmp_path / "run")
     assert status == 2 and "did not reach the goal" in err and "never trained" in err
+
+
+def test_a_run_that_spends_its_budget_is_evaluated_on_its_best_trained_path(run_lgts, tmp_path):
+    graph = write_llm(tmp_path / "llm.json", CHAINED)
+    status, stdout, err = run_lgts("train", *SMALL, "--graph", graph, "--budget", 300,
+                                   "--out", tmp_path / "run")
+    assert status == 1, err
+    data = read_json(tmp_path / "run" / "result.json")
+    assert not data["converged"] and data["evaluated_chain"] == CHAINED[0]
+    path = " -> ".join(CHAINED[0])
+    assert f"success rate at the budget (chained, 5 episodes, on the best trained path {path})" \
+        in stdout
+    status, stdout, err = run_lgts("evaluate", tmp_path / "run", "--episodes", 5)
+    assert status == 0, err
+    assert f"best trained path (the run spent its budget): {path}" in stdout
+    assert f"success rate: {data['success_rate']:.3f}" in stdout
 
 
 GROUPS = {
