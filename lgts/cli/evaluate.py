@@ -46,6 +46,7 @@ def register(sub: Any) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.rl.run import evaluate_run
+    from lgts.rl.rundir import EVALUATED_CHAIN_KEY
 
     evaluation, result = evaluate_run(args.directory, episodes=args.episodes, seed=args.seed,
                                       deterministic=args.deterministic)
@@ -53,9 +54,8 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(evaluation.to_dict(), indent=2))
         return 0
     mode = "most likely actions" if evaluation.deterministic else "sampled actions"
-    chain = result.get("evaluated_chain") or result["chain"]
     what = "chain" if result.get("converged") else "best trained path (the run spent its budget)"
-    print(f"{what}: {' -> '.join(chain)}")
+    print(f"{what}: {' -> '.join(result[EVALUATED_CHAIN_KEY])}")
     print(f"success rate: {evaluation.success_rate:.3f} ({evaluation.successes}/"
           f"{evaluation.episodes} episodes, {mode}, seed {evaluation.seed})")
     if evaluation.spec_success_rate is not None:

@@ -67,6 +67,7 @@ from lgts.rl.rundir import (
     env_factory,
     load_graph,
     policy_file,
+    read_curves,
     read_run,
     run_seeds,
 )
@@ -318,7 +319,7 @@ class TrainingRun:
         data = result_dict(result, approach=self.config.approach, env=self.config.env,
                            graph=self.config.graph, seed=self.config.seed, success_rate=rate,
                            spec_success_rate=spec_rate)
-        data[EVALUATED_CHAIN_KEY] = list(evaluated or []) if evaluation is not None else []
+        data[EVALUATED_CHAIN_KEY] = evaluated if evaluation is not None else []
         write_json(self.directory / RESULT_FILE, data)
         chain = self.student.chain_stats()
         write_json(self.directory / STATS_FILE, {
@@ -466,21 +467,6 @@ def run_file(config: RunConfig, graph: SubgoalGraph) -> dict[str, Any]:
             ORACLE_KEY: None if spec is None else to_string(spec)}
 
 
-def _last_success(directory: Path) -> dict[Edge, float]:
-    """The success rate each trained edge last reported, read from ``curves.csv``."""
-    path = directory / CURVES_FILE
-    last: dict[Edge, float] = {}
-    with reading(path, "curves file"):
-        with path.open(newline="", encoding="utf-8") as handle:
-            for line, row in enumerate(csv.DictReader(handle), start=2):
-                try:
-                    last[(row["src"], row["dst"])] = float(row["success_rate"])
-                except (KeyError, TypeError, ValueError):
-                    raise InputError(f"line {line}: not a row of {', '.join(CURVE_COLUMNS)}"
-                                     ) from None
-    return last
-
-
 def _recorded_oracle(text: object, path: Path) -> Formula | None:
     from lgts.logic import parse
 
@@ -539,7 +525,8 @@ def evaluate_run(
         if not all(isinstance(node, str) for node in chain):
             raise InputError(f"'chain' must be a list of node names, got {chain!r}")
     if not chain:  # a run that did not converge, finished before runs named the path
-        chain = budget_chain(graph, _last_success(directory)) or []
+        last = {(row["src"], row["dst"]): row["success_rate"] for row in read_curves(directory)}
+        chain = budget_chain(graph, last) or []
     if not chain:
         raise InputError(f"{directory}: the run did not reach the goal, and every path to "
                          "it has an edge that was never trained: there is no chain to "
