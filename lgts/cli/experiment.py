@@ -49,6 +49,8 @@ def register(sub: Any) -> None:
                    help="seeds instead of the file's: 0,1,2 or 0-4")
     p.add_argument("--approaches", metavar="LIST", default=None,
                    help="approaches instead of the file's, comma-separated")
+    p.add_argument("--settings", metavar="LIST", default=None,
+                   help="only these of the file's settings, comma-separated (their names)")
     p.add_argument("--tensorboard", metavar="DIR", default=None,
                    help="TensorBoard logs: DIR/SETTING/APPROACH-GRAPH-seedS/NN-SRC--DST")
     p.add_argument("--dry-run", action="store_true",
@@ -64,7 +66,9 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError("--ray-steps needs --ray")
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None
     approaches = parse_list(args.approaches, "--approaches") if args.approaches else None
-    sweep = load_sweep(args.file, budget=args.budget, seeds=seeds, approaches=approaches)
+    settings = parse_list(args.settings, "--settings") if args.settings else None
+    sweep = load_sweep(args.file, budget=args.budget, seeds=seeds, approaches=approaches,
+                       settings=settings)
     _check_envs(sweep)
     jobs = sweep.jobs()
     out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem

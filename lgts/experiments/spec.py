@@ -204,14 +204,16 @@ def load_sweep(
     budget: int | None = None,
     seeds: Sequence[int] | None = None,
     approaches: Sequence[str] | None = None,
+    settings: Sequence[str] | None = None,
 ) -> Sweep:
     """Read a sweep file; ``budget``, ``seeds`` and ``approaches`` override the file's.
 
-    ``budget`` replaces every budget of the file, the overrides' included.
+    ``budget`` replaces every budget of the file, the overrides' included. ``settings``
+    keeps only the named settings, in the file's order.
 
     Raises:
-        InputError: a syntax error (with TOML's line and column), an unknown key or
-            approach (with the nearest valid one), or a value of the wrong kind.
+        InputError: a syntax error (with TOML's line and column), an unknown key,
+            approach or setting (with the nearest valid one), or a value of the wrong kind.
     """
     from lgts.io import read_toml
     from lgts.rl.names import APPROACHES
@@ -246,9 +248,12 @@ def load_sweep(
     axis_name = axis.get("name")
     if axis_name is not None and not isinstance(axis_name, str):
         raise InputError(f"{file}: [axis] name must be a string, got {axis_name!r}")
+    setting_list = _settings(data.get("settings"), base, file)
+    if settings is not None:
+        setting_list = _chosen(setting_list, settings, file)
     sweep = Sweep(file=file, description=description, budget=budget, seeds=tuple(seed_list),
                   approaches=tuple(approach_list), train=dict(train), overrides=overrides,
-                  settings=tuple(_settings(data.get("settings"), base, file)), axis=axis_name)
+                  settings=tuple(setting_list), axis=axis_name)
     for approach in sweep.approaches:  # every job's settings are valid RunConfig values
         try:
             RunConfig(env="-", graph="-", **sweep.run_settings(approach))
@@ -305,6 +310,17 @@ def _settings(raw_settings: Any, base: Path, file: str) -> list[Setting]:
             raise InputError(f"{file}: two settings are named {setting.name!r}")
         seen.add(setting.name)
     return settings
+
+
+def _chosen(settings: list[Setting], names: Sequence[str], file: str) -> list[Setting]:
+    """The settings named in ``names`` (``--settings``), in the file's order."""
+    known = [setting.name for setting in settings]
+    for name in names:
+        if name not in known:
+            raise UnknownNameError("setting", name, known, f"{file}: --settings")
+    if len(set(names)) != len(names):
+        raise InputError(f"--settings: settings repeat: {', '.join(names)}")
+    return [setting for setting in settings if setting.name in names]
 
 
 def parse_list(text: str, flag: str) -> list[str]:

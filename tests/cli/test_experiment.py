@@ -18,7 +18,8 @@ def run(capsys, *args):
 def test_dry_run_lists_the_jobs(tmp_path, capsys):
     path = write_sweep(tmp_path)
     status, out, err = run(capsys, "experiment", path, "--out", tmp_path / "o", "--dry-run",
-                           "--seeds", "4-5", "--approaches", "agts", "--budget", "777")
+                           "--seeds", "4-5", "--approaches", "agts", "--budget", "777",
+                           "--settings", "doorkey7")
     assert status == 0, err
     lines = out.splitlines()
     assert lines[0] == f"2 jobs in {tmp_path / 'o'} ({path})"
@@ -58,7 +59,9 @@ def test_a_failed_job_is_recorded_and_the_sweep_goes_on(tmp_path, capsys):
     (["--seeds", "a"], "--seeds: expected integers or ranges like 0-4, got 'a'"),
     (["--workers", "0"], "argument --workers: must be an integer in [1, 256], got 0"),
     (["--ray-steps", "3"], "--ray-steps needs --ray"),
-], ids=["approach", "seeds", "workers", "ray-steps"])
+    (["--settings", "doorkey"], "--settings: unknown setting 'doorkey'; did you mean "
+                                "'doorkey7'?"),
+], ids=["approach", "seeds", "workers", "ray-steps", "settings"])
 def test_bad_input(tmp_path, capsys, args, message):
     status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--dry-run", *args)
     assert status == 2

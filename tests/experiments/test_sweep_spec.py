@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import re
 
 import pytest
 
 from lgts.errors import InputError, UnknownNameError
 from lgts.experiments.spec import load_sweep, parse_list, parse_seeds
+from lgts.resources import specs_dir
 from tests.experiments.sweep_helpers import write_sweep
 
 
@@ -116,3 +118,22 @@ def test_lists():
         parse_seeds("x")
     with pytest.raises(InputError, match="comma-separated"):
         parse_list("lgts,,agts", "--approaches")
+
+
+def test_settings_keeps_the_named_settings_in_file_order(tmp_path):
+    second = ('[[settings]]\nname = "doorkey8"\nenv = "LgTS-DoorKey-v0"\n'
+              'env_kwargs = { size = 8 }\noracle = '
+              + json.dumps(str(specs_dir() / "doorkey" / "oracle.ltlf")) + "\n")
+    path = write_sweep(tmp_path, approaches=("agts",))
+    path.write_text(path.read_text() + second)
+    assert [s.name for s in load_sweep(path).settings] == ["doorkey7", "doorkey8"]
+    chosen = load_sweep(path, settings=["doorkey8", "doorkey7"])
+    assert [s.name for s in chosen.settings] == ["doorkey7", "doorkey8"]
+    only = load_sweep(path, settings=["doorkey8"])
+    assert [j["id"] for j in only.jobs()] == ["doorkey8/agts-oracle-seed0",
+                                              "doorkey8/agts-oracle-seed1"]
+    with pytest.raises(UnknownNameError, match=re.escape(
+            "tiny.toml: --settings: unknown setting 'doorkey9'; did you mean 'doorkey8'?")):
+        load_sweep(path, settings=["doorkey9"])
+    with pytest.raises(InputError, match="--settings: settings repeat: doorkey7, doorkey7"):
+        load_sweep(path, settings=["doorkey7", "doorkey7"])
