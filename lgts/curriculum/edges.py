@@ -7,7 +7,7 @@ from collections.abc import Iterable
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import ARROW, Edge, edge_name
 
-__all__ = ["ARROW", "edge_name", "resolve_edge"]
+__all__ = ["ARROW", "edge_name", "resolve_edge", "resolve_node"]
 
 
 def resolve_edge(text: str, edges: Iterable[Edge], where: str = "") -> Edge:
@@ -34,6 +34,24 @@ def resolve_edge(text: str, edges: Iterable[Edge], where: str = "") -> Edge:
     if key in by_name:
         return by_name[key]
     raise UnknownNameError("edge", edge_name(key), [edge_name(e) for e in edges], where=where)
+
+
+def resolve_node(text: str, nodes: Iterable[str], where: str = "") -> str:
+    """The node of ``nodes`` that ``text`` names, compared as :func:`resolve_edge` does.
+
+    Raises:
+        UnknownNameError: no such node; the message offers the closest node name.
+
+    Examples:
+        >>> resolve_node("Holding(Key_2)&At(Door)", ["s", "Holding(Key_2) & At(Door)"])
+        'Holding(Key_2) & At(Door)'
+    """
+    nodes = list(nodes)
+    by_name = {_canonical(node): node for node in nodes}
+    key = _canonical(text)
+    if key in by_name:
+        return by_name[key]
+    raise UnknownNameError("node", key, nodes, where=where)
 
 
 def _canonical(node: str) -> str:

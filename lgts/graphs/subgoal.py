@@ -408,14 +408,25 @@ class SubgoalGraph:
             "source": self.source,
         }
 
-    def paths(self) -> list[list[str]]:
-        """Every path from the start to the goal, depth first in edge order."""
+    def paths(self, to: str | None = None) -> list[list[str]]:
+        """Every path from the start to the goal (or to ``to``), depth first in edge order.
+
+        Raises:
+            UnknownNameError: ``to`` is not a node (the nearest node named).
+
+        Examples:
+            >>> g = SubgoalGraph.from_paths([["s", "a", "g"], ["s", "b", "a", "g"]])
+            >>> g.paths(), g.paths(to="a")
+            ([['s', 'a', 'g'], ['s', 'b', 'a', 'g']], [['s', 'a'], ['s', 'b', 'a']])
+        """
+        target = self.goal if to is None else to
+        self.label(target)
         found: list[list[str]] = []
         stack: list[tuple[str, int]] = [(self.start, 0)]
         path = [self.start]
         while stack:
             node, index = stack[-1]
-            if node == self.goal:
+            if node == target:
                 found.append(list(path))
                 stack.pop()
                 path.pop()

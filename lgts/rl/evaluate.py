@@ -82,8 +82,8 @@ class ChainEvaluation:
                 "deterministic": self.deterministic}
 
 
-def budget_chain(graph: SubgoalGraph, success: Mapping[Edge, float | None]
-                 ) -> list[str] | None:
+def budget_chain(graph: SubgoalGraph, success: Mapping[Edge, float | None], *,
+                 to: str | None = None) -> list[str] | None:
     """The path a curriculum run that did not converge is evaluated on.
 
     Such a run has no learned chain, but it has policies: the edges it trained, each
@@ -92,7 +92,8 @@ def budget_chain(graph: SubgoalGraph, success: Mapping[Edge, float | None]
     every edge has a policy, the one whose product of those rates is highest (the
     chained success if edges succeeded independently), and of equal products the first
     of :meth:`SubgoalGraph.paths`. None when every path has an edge without a policy:
-    then no agent can be put together for the task.
+    then no agent can be put together for the task. ``to``: the same over the paths from
+    the start to that node instead of the goal (``lgts evaluate --to``).
 
     Examples:
         >>> from lgts.graphs import SubgoalGraph
@@ -105,7 +106,7 @@ def budget_chain(graph: SubgoalGraph, success: Mapping[Edge, float | None]
     """
     best: list[str] | None = None
     best_score = -1.0
-    for path in graph.paths():
+    for path in graph.paths(to):
         score = 1.0
         for edge in zip(path, path[1:]):
             rate = success.get(edge)
@@ -128,6 +129,7 @@ def evaluate_chain(
     horizon: int = DEFAULT_HORIZON,
     seed: int | None = 0,
     spec: Formula | Monitor | None = None,
+    partial: bool = False,
 ) -> ChainEvaluation:
     """Run the chain's policies from the initial state ``episodes`` times.
 
@@ -141,18 +143,20 @@ def evaluate_chain(
         seed: seeds the first reset and the policies' sampling (None: unseeded).
         spec: the oracle spec (or its monitor); when given, each episode's label trace
             (the reset's letter, then every step's) is checked against it.
+        partial: the chain may end before the goal (a success reaches its last node).
 
     Returns:
         The :class:`ChainEvaluation`.
 
     Raises:
-        InputError: the chain is not a start-to-goal path of the graph, or a policy
-            is missing.
+        InputError: the chain is not a start-to-goal path of the graph (with
+            ``partial``: a path from the start), or a policy is missing.
     """
     chain = list(chain)
-    if not chain or chain[0] != graph.start or chain[-1] != graph.goal:
-        raise InputError(f"the chain must lead from the start {graph.start!r} to the goal "
-                         f"{graph.goal!r}; got {chain}")
+    if not chain or chain[0] != graph.start or (chain[-1] != graph.goal and not partial):
+        to = "" if partial else f" to the goal {graph.goal!r}"
+        raise InputError(f"the chain must lead from the start {graph.start!r}{to}; "
+                         f"got {chain}")
     check_int("episodes", episodes, low=1)
     path = list(zip(chain, chain[1:]))
     monitors = {edge: EdgeMonitor(graph, edge) for edge in path}

@@ -44,6 +44,7 @@ from pathlib import Path
 from typing import Any
 
 from lgts.curriculum import Teacher, result_dict
+from lgts.curriculum.edges import resolve_node
 from lgts.errors import InputError, LgtsError
 from lgts.graphs.subgoal import Edge, SubgoalGraph, edge_name
 from lgts.io import atomic_write, read_json, write_json
@@ -504,8 +505,6 @@ def evaluate_run(
     Raises:
         InputError: the run has not finished or did not reach the goal.
     """
-    from stable_baselines3 import PPO
-
     directory = Path(directory)
     config, graph = read_run(directory)
     if config.approach in SINGLE_POLICY_APPROACHES:
@@ -531,28 +530,16 @@ def evaluate_run(
         raise InputError(f"{directory}: the run did not reach the goal, and every path to "
                          "it has an edge that was never trained: there is no chain to "
                          "evaluate")
-    configure_torch(config.threads)
-    index = {edge: i for i, edge in enumerate(graph.edges)}
-    det = config.eval_deterministic if deterministic is None else bool(deterministic)
-    policies = {}
+    edges = set(graph.edges)
     for edge in zip(chain, chain[1:]):
-        if edge not in index:
+        if edge not in edges:
             raise InputError(f"{result_path}: the chain's edge {edge_name(edge)} is not in the "
                              "run's graph")
-        path = directory / POLICIES_DIR / policy_file(index[edge], edge)
-        if not path.is_file():
-            raise InputError(f"{path}: missing policy of {edge_name(edge)}")
-        with reading(path, "policy"):
-            model = PPO.load(io.BytesIO(path.read_bytes()), device="cpu")
-        policies[edge] = EdgePolicy(model, deterministic=det)
-    if seed is None:
-        seed = run_seeds(config.seed).evaluation
-    k = episodes if episodes is not None else (config.eval_episodes or DEFAULT_EPISODES)
-    make_env = env_factory(config)
+    policies = _saved_policies(directory, config, graph, chain, deterministic)
     lock = acquire(directory) if write else None
     try:
-        evaluation = evaluate_chain(make_env, graph, chain, policies, episodes=k,
-                                    horizon=config.horizon, seed=seed,
+        evaluation = evaluate_chain(env_factory(config), graph, chain, policies,
+                                    **_evaluation_settings(config, episodes, seed),
                                     spec=oracle_spec(config, directory))
         result["success_rate"] = evaluation.success_rate
         result["spec_success_rate"] = evaluation.spec_success_rate
@@ -570,3 +557,100 @@ def evaluate_run(
     return evaluation, result
 
 
+def evaluate_path(
+    directory: str | os.PathLike[str],
+    *,
+    path: Sequence[str] | None = None,
+    to: str | None = None,
+    episodes: int | None = None,
+    seed: int | None = None,
+    deterministic: bool | None = None,
+) -> tuple[ChainEvaluation, list[str]]:
+    """Evaluate the saved policies of a path of a finished run's graph (writes nothing).
+
+    A look inside a run: how often the policies of ``path``, chained from the
+    environment's start state under their edge tasks' rules, reach its last node, and
+    where and how the others fail (:attr:`ChainEvaluation.failures`: the edge and the
+    outcome, such as ``sibling`` for an episode that reached another successor of the
+    edge's source first). ``path`` runs from the graph's start; ``to`` instead picks the
+    path to that node whose edges all have a policy and whose product of their last
+    training success rates is highest (:func:`~lgts.rl.evaluate.budget_chain`). No
+    oracle spec is checked: the path need not end at the goal.
+
+    Args:
+        directory: the run directory (a finished curriculum run: its policies are saved).
+        path: the path's nodes, the graph's start first.
+        to: the node to reach, instead of ``path``.
+        episodes: K (default: the run's ``eval_episodes``, or 100 when that is 0).
+        seed: the evaluation seed (default: the run's evaluation seed).
+        deterministic: most likely actions (default: the run's setting).
+
+    Returns:
+        The evaluation and the path evaluated.
+
+    Raises:
+        InputError: not exactly one of ``path`` and ``to``; a node or edge the graph does
+            not have (the nearest named); a path that does not start at the start; an
+            edge without a saved policy; a single-policy run.
+    """
+    directory = Path(directory)
+    config, graph = read_run(directory)
+    if config.approach in SINGLE_POLICY_APPROACHES:
+        raise InputError(f"{directory}: approach {config.approach!r} trains one policy from "
+                         "the start to the goal; it has no path of edge policies to choose")
+    if (path is None) == (to is None):
+        raise InputError("give the path to evaluate or the node to reach, not both or neither")
+    if path is not None:
+        chain = [resolve_node(node, graph.nodes) for node in path]
+        if not chain or chain[0] != graph.start:
+            raise InputError(f"a path starts at the graph's start {graph.start!r}, got "
+                             f"{' -> '.join(chain) or 'no node'}")
+        for edge in zip(chain, chain[1:]):
+            graph.check_edge(edge)
+    else:
+        assert to is not None
+        to = resolve_node(to, graph.nodes)
+        last = {(row["src"], row["dst"]): row["success_rate"] for row in read_curves(directory)}
+        found = budget_chain(graph, last, to=to)
+        if found is None:
+            raise InputError(f"{directory}: every path to {to!r} has an edge that was never "
+                             "trained")
+        chain = found
+    policies = _saved_policies(directory, config, graph, chain, deterministic)
+    evaluation = evaluate_chain(env_factory(config), graph, chain, policies, partial=True,
+                                **_evaluation_settings(config, episodes, seed))
+    return evaluation, chain
+
+
+def _saved_policies(directory: Path, config: RunConfig, graph: SubgoalGraph,
+                    chain: Sequence[str], deterministic: bool | None
+                    ) -> dict[Edge, EdgePolicy]:
+    """The policies of ``chain``'s edges, read from the run's ``policies`` folder.
+
+    Raises:
+        InputError: an edge has no saved policy (never trained, or the run not finished).
+    """
+    from stable_baselines3 import PPO
+
+    configure_torch(config.threads)
+    index = {edge: i for i, edge in enumerate(graph.edges)}
+    det = config.eval_deterministic if deterministic is None else bool(deterministic)
+    policies = {}
+    for edge in zip(chain, chain[1:]):
+        path = directory / POLICIES_DIR / policy_file(index[edge], edge)
+        if not path.is_file():
+            raise InputError(f"{path}: missing policy of {edge_name(edge)} (the edge was never "
+                             "trained, or the run has not finished)")
+        with reading(path, "policy"):
+            model = PPO.load(io.BytesIO(path.read_bytes()), device="cpu")
+        policies[edge] = EdgePolicy(model, deterministic=det)
+    return policies
+
+
+def _evaluation_settings(config: RunConfig, episodes: int | None, seed: int | None
+                         ) -> dict[str, Any]:
+    """The episodes, horizon and seed of an evaluation (the run's unless given)."""
+    return {"episodes": episodes if episodes is not None else
+            (config.eval_episodes or DEFAULT_EPISODES),
+            "horizon": config.horizon,
+            "seed": run_seeds(config.seed).evaluation if seed is None else seed}

@@ -217,3 +217,50 @@ def test_help_puts_every_option_in_a_group(run_lgts):
                            if line.startswith("  -")]
     assert {title: sections.get(title) for title in GROUPS} == GROUPS
     assert sections["options"] == ["-h", "--debug"]  # argparse's own and lgts' global one
+
+
+def test_evaluate_a_path_or_the_best_path_to_a_node_writes_nothing(run_lgts, finished_run):
+    before = {name: (finished_run / name).read_bytes() for name in ("result.json", "stats.json")}
+    first = TRIVIAL[0][:2]
+    status, stdout, err = run_lgts("evaluate", finished_run, "--episodes", 4,
+                                   "--path", "At(OutsideRoom)->  !Holding(Key_1)")
+    assert status == 0, err
+    assert f"path: {' -> '.join(first)}" in stdout
+    assert f"reached {first[-1]}: 1.000 (4/4 episodes" in stdout
+    status, stdout, err = run_lgts("evaluate", finished_run, "--episodes", 3, "--json",
+                                   "--to", TRIVIAL[0][-1])
+    assert status == 0, err
+    data = json.loads(stdout)
+    assert data["path"] == TRIVIAL[0] and data["episodes"] == 3 and data["successes"] == 3
+    assert data["spec_successes"] is None  # a path is not checked against the task's spec
+    assert {name: (finished_run / name).read_bytes() for name in before} == before
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--path", "!Holding(Key_1)"], "a path starts at the graph's start 'At(OutsideRoom)'"),
+    (["--path", f"{OUT} -> !Unlocked(Door)"],
+     "unknown edge 'At(OutsideRoom) -> !Unlocked(Door)'; did you mean "
+     "'At(OutsideRoom) -> !Holding(Key_1)'?"),
+    (["--to", "!Holding(Key_2)"], "unknown node '!Holding(Key_2)'; did you mean "
+                                  "'!Holding(Key_1)'?"),
+    (["--to", OUT, "--path", OUT], "not allowed with argument"),
+], ids=["start", "edge", "node", "both"])
+def test_evaluate_path_bad_input(run_lgts, finished_run, args, message):
+    status, _, err = run_lgts("evaluate", finished_run, "--episodes", 1, *args)
+    assert status == 2
+    assert message in err and "Traceback" not in err
+
+
+def test_evaluate_to_a_node_behind_an_untrained_edge_is_refused(run_lgts, tmp_path):
+    graph = write_llm(tmp_path / "llm.json", [TRIVIAL[0] + [K2]])
+    assert run_lgts("train", *SMALL, "--graph", graph, "--budget", 300,
+                    "--out", tmp_path / "run")[0] == 1
+    status, stdout, err = run_lgts("evaluate", tmp_path / "run", "--episodes", 2,
+                                   "--to", TRIVIAL[0][-1])
+    assert status == 0, err
+    assert f"reached {TRIVIAL[0][-1]}: 1.000 (2/2" in stdout
+    status, _, err = run_lgts("evaluate", tmp_path / "run", "--to", K2)
+    assert status == 2 and f"every path to '{K2}' has an edge that was never trained" in err
+    status, _, err = run_lgts("evaluate", tmp_path / "run", "--path", " -> ".join(
+        TRIVIAL[0] + [K2]))
+    assert status == 2 and "missing policy of !Unlocked(Door) -> Holding(Key_2)" in err

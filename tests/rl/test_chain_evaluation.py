@@ -73,6 +73,21 @@ def test_the_chain_must_lead_from_start_to_goal(graph):
         evaluate_chain(env, graph, [K2, DOOR, GOAL], solution(env))
     with pytest.raises(InputError, match="episodes"):
         evaluate_chain(env, graph, [OUT, K2, DOOR, GOAL], solution(env), episodes=0)
+    with pytest.raises(InputError, match="to the goal"):
+        evaluate_chain(env, graph, [OUT, K2, DOOR], solution(env))
+
+
+def test_a_partial_chain_succeeds_on_reaching_its_last_node(graph):
+    env = lgts.envs.make("LgTS-DoorKey-v0", size=SIZE)
+    policies = solution(env)
+    result = evaluate_chain(env, graph, [OUT, K2, DOOR], policies, episodes=3, partial=True)
+    assert (result.successes, result.failures) == (3, {})
+    policies[(K2, DOOR)] = lambda observation, rng: LEFT  # spins until the horizon
+    result = evaluate_chain(env, graph, [OUT, K2, DOOR], policies, episodes=3, horizon=20,
+                            partial=True)
+    assert result.failures == {f"{K2} -> {DOOR}: timeout": 3}
+    with pytest.raises(InputError, match="from the start"):
+        evaluate_chain(env, graph, [K2, DOOR], policies, partial=True)
 
 
 def test_spec_success_checks_the_whole_label_trace(graph):
@@ -103,3 +118,8 @@ def test_a_budget_chain_is_the_trained_path_with_the_best_product_of_success():
     assert budget_chain(g, tie) == ["s", "a", "t"]  # of equal products, the first path
     assert budget_chain(g, {("s", "a"): 1.0, ("s", "b"): 1.0, ("a", "b"): 1.0}) is None
     assert budget_chain(g, {e: 0.0 for e in g.edges}) == g.paths()[0]  # zero is measured too
+    # to a node other than the goal: the paths to it
+    assert budget_chain(g, {("s", "a"): 0.4, ("s", "b"): 0.9, ("a", "b"): 1.0}, to="b") == \
+        ["s", "b"]
+    assert budget_chain(g, {("s", "a"): 0.4, ("a", "b"): 1.0}, to="b") == ["s", "a", "b"]
+    assert budget_chain(g, {("s", "b"): 1.0}, to="a") is None
