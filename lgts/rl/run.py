@@ -616,6 +616,8 @@ def evaluate_path(
             raise InputError(f"{directory}: every path to {to!r} has an edge that was never "
                              "trained")
         chain = found
+    if len(chain) < 2:
+        raise InputError(f"{chain[0]!r} is the start: a path to evaluate has at least one edge")
     policies = _saved_policies(directory, config, graph, chain, deterministic)
     evaluation = evaluate_chain(env_factory(config), graph, chain, policies, partial=True,
                                 **_evaluation_settings(config, episodes, seed))

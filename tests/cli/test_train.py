@@ -244,7 +244,8 @@ def test_evaluate_a_path_or_the_best_path_to_a_node_writes_nothing(run_lgts, fin
     (["--to", "!Holding(Key_2)"], "unknown node '!Holding(Key_2)'; did you mean "
                                   "'!Holding(Key_1)'?"),
     (["--to", OUT, "--path", OUT], "not allowed with argument"),
-], ids=["start", "edge", "node", "both"])
+    (["--to", OUT], "'At(OutsideRoom)' is the start: a path to evaluate has at least one edge"),
+], ids=["start", "edge", "node", "both", "no-edge"])
 def test_evaluate_path_bad_input(run_lgts, finished_run, args, message):
     status, _, err = run_lgts("evaluate", finished_run, "--episodes", 1, *args)
     assert status == 2
