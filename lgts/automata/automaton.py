@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from collections.abc import Container, Iterable, Iterator, Sequence
+from collections.abc import Container, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from operator import itemgetter
 
@@ -498,15 +498,18 @@ def _shortest_difference(a: Automaton, b: Automaton, op: ProductOp) -> Trace | N
     the pairs it visits are built, it stops at the first accepting pair, and it skips
     the pairs from which no accepting pair is reachable (a rejecting sink of ``a``, or,
     for ``diff``, an accepting sink of ``b``). The successors of a pair come from
-    :func:`_successors`, which never intersects two guards it can match by identity, nor
-    pairs again a guard it paired with the same row of ``b`` before, and pairs the rest
-    by walking each down a trie of the row of ``b`` (:func:`_descend`); it returns only
-    the successors not reached yet, in the order of the row, and the search takes them
-    in that order, so each pair gets the parent the row-by-row scan would give it.
-    Guards are intersected for the letters of the returned trace alone. Two minimal
-    automata of one language have the same guards state for state (guards are
-    canonical BDDs of one manager), so checking them costs about one dictionary
-    look-up per transition.
+    :func:`_successors`, which skips with one conjunction a guard that leads to a pair
+    already reached (it lies inside the guard of ``b``'s row to the state of ``b`` its
+    destination was last reached with), never intersects two guards it can match by
+    identity, nor pairs again a guard it paired with the same row of ``b`` before, and
+    pairs the rest by walking each down a trie of the row of ``b`` (:func:`_descend`);
+    it returns only the successors not reached yet, in the order of the row, and the
+    search takes them in that order, so each pair gets the parent the row-by-row scan
+    would give it. Guards are intersected for those checks and for the letters of the
+    returned trace alone. Two minimal automata of one language have the same guards
+    state for state (guards are canonical BDDs of one manager), so checking them costs
+    about two dictionary look-ups and the conjunction of a guard with itself per
+    transition.
     """
     with paused_gc():
         # the search's structures die with its frame, before the collector is back on,
@@ -528,6 +531,8 @@ def _search(a: Automaton, b: Automaton, op: ProductOp) -> Trace | None:
     #: pair -> (the pair it was reached from, None for the start's row; i; j)
     parent: dict[tuple[int, int], tuple[tuple[int, int] | None, int, int]] = {}
     queue: deque[tuple[int, int]] = deque([start])
+    #: state of a -> the state of b it was last reached with (a pair of parent)
+    partner: dict[int, int] = {}
     first = True
     while queue:
         pair = queue.popleft()
@@ -538,10 +543,11 @@ def _search(a: Automaton, b: Automaton, op: ProductOp) -> Trace | None:
             row = rows[q] = _Row(q_row, false)
         source = None if first else pair
         first = False
-        for i, j, key in _successors(p_row, row, parent, false, skip, several):
+        for i, j, key in _successors(p_row, row, parent, false, skip, several, partner):
             if key in parent or dead(key):  # reached earlier in this row, or dead
                 continue
             parent[key] = (source, i, j)
+            partner[key[0]] = key[1]
             if accept(key[0] in a_accepting, key[1] in b_accepting):
                 return _trace(parent, key, a_out, b_out, start)
             queue.append(key)
@@ -605,9 +611,11 @@ class _Row:
         trie: the cuts of its guards (:class:`_Cut`), built when a row of ``a`` first
             needs them; None before.
         left_out: the positions of the guards the trie leaves out (see :func:`_successors`).
+        guard_to: a guard of the row to each of its destinations (the last one, where
+            several lead to one destination).
     """
 
-    __slots__ = ("out", "index", "trie", "left_out")
+    __slots__ = ("out", "index", "trie", "left_out", "guard_to")
 
     def __init__(self, out: Sequence[tuple[int, Function]], false: Function) -> None:
         self.out = out
@@ -615,6 +623,7 @@ class _Row:
         self.index.pop(false, None)  # distinct guards but for false ones
         self.trie: _Cut | None = None
         self.left_out: frozenset[int] = frozenset()
+        self.guard_to: dict[int, Function] = dict(out)
 
 
 class _Cut:
@@ -677,6 +686,7 @@ def _successors(
     false: Function,
     skip: frozenset[int] | set[int],
     several: list[tuple[int, ...]],
+    partner: Mapping[int, int] | None = None,
 ) -> list[tuple[int, int, tuple[int, int]]]:
     """The ``(i, j, (dst_i, dst_j))`` whose guards ``p_row[i]``, ``row.out[j]`` meet, sorted.
 
@@ -684,7 +694,16 @@ def _successors(
     the others, and most pairs of a search are met again and again.
 
     Both rows partition the letters (the invariant of :class:`Automaton`), so a guard
-    of ``p_row`` that also is a guard of ``row`` (``row.index`` maps ``row``'s guards
+    of ``p_row`` that lies inside a guard of ``row`` meets that one alone. That is
+    checked first, with one conjunction, against the guard of ``row`` to
+    ``partner[dst]``, for a guard to ``dst``: ``partner`` maps states of ``a`` to
+    states of ``b`` they are in a pair of ``seen`` with, so a guard inside that one
+    leads to a pair seen and is skipped (the conjunction of a guard with itself, the
+    case of two rows with the same guards, costs CUDD no recursion). Where each state of
+    ``a`` is reached with one state of ``b`` (as when the rows of ``a`` refine those of
+    ``b``), that is nearly every guard; only the others are looked at below.
+
+    A guard of ``p_row`` that also is a guard of ``row`` (``row.index`` maps ``row``'s guards
     to their positions) meets that one alone. ``row.index`` also keeps what a guard of
     another row paired with ``row`` was found to meet (``~j`` for the guard at ``j``
     alone, else ``-_SEVERAL - k`` for the positions ``several[k]``): the guard meets the
@@ -693,9 +712,10 @@ def _successors(
     :func:`_descend` through the trie of ``row``'s guards, and what they met is kept in
     ``row.index``.
 
-    The trie leaves out the guards of ``row`` that equal guards of the row of ``a``
-    it was built for (they meet nothing else there, and ``row`` is often paired with
-    rows that share them). It serves any later row of ``a`` that has those guards too:
+    The trie leaves out the guards of ``row`` that the look-up found equal to guards of
+    the row of ``a`` it was built for (they meet nothing else there, and ``row`` is
+    often paired with rows that share them). It serves any later row of ``a`` whose
+    look-up finds those guards too:
     the guards left over are disjoint from the guards of their own row, so from the
     ones left out, and meet only guards of the trie; otherwise the trie is built
     again, without leaving out what that row lacks.
@@ -714,7 +734,11 @@ def _successors(
     rest: list[tuple[int, Function]] = []
     matched: list[int] = []
     get = row.index.get
+    partner_of, guard_to = (partner or {}).get, row.guard_to.get
     for i, (dst, g) in enumerate(p_row):
+        h = guard_to(partner_of(dst, -1))
+        if h is not None and (g & h) == g:  # inside h: it leads to a pair seen
+            continue
         j = get(g)
         if j is None:
             if g != false and dst not in skip:
@@ -751,8 +775,10 @@ def _pair_rest(
 ) -> None:
     """Pair the guards ``rest`` of ``p_row`` through the trie of ``row``, as :func:`_successors`.
 
-    ``matched`` holds the positions of the guards of ``row`` that are guards of
-    ``p_row``. What each guard met is kept in ``row.index``; ``found`` gets the
+    ``matched`` holds the positions of guards of ``row`` that are guards of ``p_row``
+    (those the look-up found, not those skipped before it: that can only make the trie
+    be built again, or keep in it guards of ``row`` that no guard of ``rest`` meets, as
+    it keeps others). What each guard met is kept in ``row.index``; ``found`` gets the
     successors not in ``seen``.
     """
     out, index = row.out, row.index

@@ -196,3 +196,32 @@ def test_pairing_matches_intersecting_every_two_guards(seed):
             assert [(i, j) for i, j, _ in found] == [
                 (i, j) for i, (_, g) in enumerate(p_row) for j, (_, h) in enumerate(b.out[q])
                 if (g & h) != mgr.false]
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_guards_inside_a_partners_guard_are_skipped_exactly(seed):
+    # A guard whose destination is in a pair seen (partner) and that lies inside the
+    # guard of the row to that partner leads to a pair seen: skipping it before the
+    # look-up leaves the pairing otherwise unchanged (the trie and what the guards met
+    # are kept across rows as in the search), against intersecting every two guards.
+    from lgts.automata.automaton import _Row, _successors
+
+    rng = random.Random(9700 + seed)
+    mgr = manager()
+    f, g = _formula(rng), _formula(rng)
+    finer = to_dfa(F.And(f, g), minimize=rng.random() < 0.5)
+    coarser = to_dfa(f, minimize=rng.random() < 0.5)
+    for a, b in ((finer, coarser), (coarser, finer)):
+        rows = [_Row(row, mgr.false) for row in b.out]
+        several: list = []
+        for _ in range(40):
+            p_row, q = rng.choice(a.out), rng.randrange(b.num_states)
+            partner = {p: rng.randrange(b.num_states) for p in a.states if rng.random() < 0.7}
+            seen = dict.fromkeys(partner.items())
+            seen.update(dict.fromkeys(
+                (rng.randrange(a.num_states), rng.randrange(b.num_states)) for _ in range(3)))
+            found = _successors(p_row, rows[q], seen, mgr.false, frozenset(), several, partner)
+            assert all(key == (p_row[i][0], b.out[q][j][0]) for i, j, key in found)
+            assert [(i, j) for i, j, _ in found] == [
+                (i, j) for i, (p, g) in enumerate(p_row) for j, (d, h) in enumerate(b.out[q])
+                if (g & h) != mgr.false and (p, d) not in seen]
