@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from lgts.errors import InputError
+from lgts.graphs.subgoal import Edge, edge_name
 from lgts.logic import formula as F
 from lgts.logic.printer import to_string
 from lgts.names import Relation
@@ -41,7 +42,6 @@ __all__ = [
 ]
 
 Trace = list[frozenset[str]]
-Edge = tuple[str, str]
 
 
 @dataclass(frozen=True)
@@ -132,8 +132,7 @@ class Comparison:
             for node in graph.nodes:
                 role = {graph.start: " (start)", graph.goal: " (goal)"}.get(node, "")
                 lines.append(f"  node  {node}{role}")
-            for src, dst in graph.edges:
-                lines.append(f"  edge  {src} -> {dst}")
+            lines.extend(f"  edge  {edge_name(edge)}" for edge in graph.edges)
             lines.append("")
         for title, nodes, edges in (
             ("Only in the LLM graph", self.llm_only_nodes, self.llm_only_edges),
@@ -143,7 +142,7 @@ class Comparison:
             if not nodes and not edges:
                 lines.append("  nothing")
             lines.extend(f"  node  {node}" for node in nodes)
-            lines.extend(f"  edge  {src} -> {dst}" for src, dst in edges)
+            lines.extend(f"  edge  {edge_name(edge)}" for edge in edges)
         lines.append(f"Common edges: {len(self.common_edges)}")
         lines.append("")
         value = _number(self.ged.value)
