@@ -30,6 +30,7 @@ Examples:
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import gymnasium
@@ -101,6 +102,30 @@ def domain_of(env_id: str) -> str:
         raise UnknownNameError("environment", env_id, ENV_IDS) from None
 
 
+def non_default_kwargs(env_id: str, kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """``kwargs`` without the keywords that equal the LgTS domain's own defaults.
+
+    Two runs made with ``size=10`` and with no keywords ran the same environment; this
+    is what tells them apart or not (``lgts report`` groups runs by it). An id that is
+    not an LgTS domain keeps every keyword.
+
+    Examples:
+        >>> non_default_kwargs("LgTS-DoorKey-v0", {"size": 10, "max_steps": 50})
+        {'max_steps': 50}
+    """
+    if env_id not in DOMAINS:
+        return dict(kwargs)
+    import importlib
+    import inspect
+
+    module, _, name = DOMAINS[env_id][0].partition(":")
+    parameters = inspect.signature(getattr(importlib.import_module(module), name)).parameters
+    defaults = {key: p.default for key, p in parameters.items()
+                if p.default is not inspect.Parameter.empty}
+    return {key: value for key, value in kwargs.items()
+            if key not in defaults or defaults[key] != value}
+
+
 _LAZY = {
     "DoorKeyEnv": "lgts.envs.doorkey",
     "FullyObservedMiniGridEnv": "lgts.envs.doorkey",
@@ -114,5 +139,5 @@ _LAZY = {
 }
 
 __all__, __getattr__, __dir__ = lazy_attributes(
-    __name__, _LAZY, ["DOMAINS", "ENV_IDS", "domain_of", "make"]
+    __name__, _LAZY, ["DOMAINS", "ENV_IDS", "domain_of", "make", "non_default_kwargs"]
 )

@@ -1,11 +1,13 @@
 """Reading run directories back: per setting and approach, the paper's figures of merit.
 
-:func:`collect` finds the runs under a folder: the jobs of every ``sweep.json`` below
-it (written by ``lgts experiment``; their settings, axis values and oracle graphs come
-from it), and any other run directory (a folder holding ``result.json``), grouped by
-environment and keywords. It reads only ``run.json``, ``result.json``, ``curves.csv``
-and ``stats.json``, so committed results without models are enough;
-``spec_success_rate`` is optional in ``result.json`` and reported where present.
+:func:`collect` finds the runs under a folder: the jobs of every ``sweep.json`` below it
+(written by ``lgts experiment``; their settings, axis values and oracle graphs come from
+it), and any other run directory (a folder holding ``result.json``), grouped by
+environment and keywords (those that differ from the environment's defaults: a run made
+with ``size=10`` groups with one made without keywords where 10 is the default). It
+reads only ``run.json``, ``result.json``, ``curves.csv`` and ``stats.json``, so
+committed results without models are enough; ``spec_success_rate`` is optional in
+``result.json`` and reported where present.
 
 :func:`summarise` gives, for every setting, one :class:`ApproachSummary` per approach
 (interactions, success and spec success as mean and sample standard deviation over the
@@ -27,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from lgts.envs import non_default_kwargs
 from lgts.errors import InputError
 from lgts.io import read_json
 from lgts.rl.names import APPROACHES, LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
@@ -230,7 +233,7 @@ def collect(root: str | os.PathLike[str]) -> Collection:
         if not group.env:
             config = _config(directory)
             group.env = config.get("env", run.result.get("env", ""))
-            group.env_kwargs = dict(config.get("env_kwargs") or {})
+            group.env_kwargs = non_default_kwargs(group.env, config.get("env_kwargs") or {})
         group.runs.append(run)
     if not settings:
         raise InputError(f"{root}: no runs (no {RESULT_FILE}) and no {SWEEP_FILE} below it")
@@ -332,7 +335,7 @@ def _loose_run(directory: Path) -> Run:
     result = read_json(directory / RESULT_FILE)
     config = _config(directory)
     env = config.get("env", result.get("env", "?"))
-    kwargs = config.get("env_kwargs") or {}
+    kwargs = non_default_kwargs(env, config.get("env_kwargs") or {})
     setting = env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
     approach = str(result.get("approach", config.get("approach", "?")))
     graph_path = str(result.get("graph", config.get("graph", "")))

@@ -37,13 +37,20 @@ def runs(tmp_path):
                  success=0.0, converged=False, graph=ORACLE, graph_path="oracle.ltlf")
     fake_run(root / "big" / "lgts-0", approach="lgts", seed=0, interactions=7, success=1.0,
              converged=True, graph=LLM, env_kwargs={"size": 10})
+    # the environment's defaults spelled out: the same setting
+    fake_run(root / "big" / "lgts-1", approach="lgts", seed=1, interactions=7, success=1.0,
+             converged=True, graph=LLM, env_kwargs={"size": 10, "max_steps": None})
+    fake_run(root / "long" / "lgts-0", approach="lgts", seed=0, interactions=9, success=1.0,
+             converged=True, graph=LLM, env_kwargs={"size": 10, "max_steps": 50})
     return root
 
 
 def test_tables_of_loose_runs(runs):
     summaries = summarise(collect(runs))
-    assert [s.setting.name for s in summaries] == ["LgTS-DoorKey-v0 size=7",
-                                                   "LgTS-DoorKey-v0 size=10"]
+    # size 10 and no max_steps are the defaults: those runs group under the bare id
+    assert [s.setting.name for s in summaries] == ["LgTS-DoorKey-v0 size=7", "LgTS-DoorKey-v0",
+                                                   "LgTS-DoorKey-v0 max_steps=50"]
+    assert summaries[1].setting.env_kwargs == {} and summaries[1].rows[0].trials == 2
     small = summaries[0]
     lgts, agts = small.rows
     assert (lgts.approach, lgts.trials, lgts.reached) == ("lgts", 2, 2)
@@ -57,7 +64,8 @@ def test_tables_of_loose_runs(runs):
     assert "| lgts | 5,000 ± 1,414 | 0.95 ± 0.07 | 0.85 ± 0.07 | 2/2 | 2 |" in md
     assert "| agts | 10,000 ± 0 | 0.00 ± 0.00 | – | 0/3 | 3 |" in md
     assert "Graph edit distance, LLM graphs to the oracle graph: 2.00 over 1 graph(s)." in md
-    assert "| lgts | 7 | 1.00 | – | 1/1 | 1 |" in md  # one trial: no SD
+    assert "| lgts | 7 ± 0 | 1.00 ± 0.00 | – | 2/2 | 2 |" in md
+    assert "| lgts | 9 | 1.00 | – | 1/1 | 1 |" in md  # one trial: no SD
     tex = render(summaries, "latex")
     assert "\\toprule" in tex and "\\bottomrule" in tex
     assert "lgts & $(5.00 \\pm 1.41) \\times 10^{3}$ & $0.95 \\pm 0.07$ & $0.85 \\pm 0.07$ & 2" \
@@ -83,7 +91,7 @@ def test_report_writes_figures_and_sweep_settings(tmp_path, runs, capsys):
     png = out / "success-LgTS-DoorKey-v0_size_7.png"
     assert png.read_bytes()[:4] == b"\x89PNG"
     assert lgts_cli.main(["report", str(runs), "-o", str(out), "--format", "latex"]) == 0
-    assert (out / "report.tex").read_text().count("\\begin{table}") == 2
+    assert (out / "report.tex").read_text().count("\\begin{table}") == 3  # one a setting
 
 
 def test_report_reads_sweep_json_with_an_axis(tmp_path):
