@@ -333,6 +333,7 @@ class TrainingRun:
             "edges": [
                 {"src": e[0], "dst": e[1], "episodes": self.student.episodes(e)[0],
                  "successes": self.student.episodes(e)[1],
+                 "outcomes": self.student.outcomes(e),
                  "chain_attempts": chain[e][0], "chain_failures": chain[e][1],
                  "chain_aborts": chain[e][2]}
                 for e in self.student.learners

@@ -209,12 +209,16 @@ class EpisodeWindow(BaseCallback):
     Args:
         window: the deque to fill.
         totals: a two-item list ``[episodes, successes]`` counted since the start.
+        outcomes: outcome (``info["outcome"]``: success, sibling, avoid, timeout, ended,
+            chain-failed) -> episodes that ended so, counted since the start.
     """
 
-    def __init__(self, window: deque[tuple[bool, float]], totals: list[int]) -> None:
+    def __init__(self, window: deque[tuple[bool, float]], totals: list[int],
+                 outcomes: dict[str, int] | None = None) -> None:
         super().__init__(verbose=0)
         self.window = window
         self.totals = totals
+        self.outcomes = {} if outcomes is None else outcomes
 
     def _on_rollout_end(self) -> None:
         if self.window:
@@ -232,6 +236,8 @@ class EpisodeWindow(BaseCallback):
                 self.window.append((success, float(rewards[i])))
                 self.totals[0] += 1
                 self.totals[1] += success
+                outcome = str(infos[i].get("outcome", "unknown"))
+                self.outcomes[outcome] = self.outcomes.get(outcome, 0) + 1
         return True
 
 
@@ -247,6 +253,8 @@ class EdgeLearner:
         venv: its vectorised environment (``EdgeTaskEnv`` copies).
         window: the last episodes, ``(success, return)``.
         totals: ``[episodes, successes]`` since the start.
+        outcomes: outcome -> episodes that ended so, since the start (see
+            :class:`EpisodeWindow`).
         calls: the ``train`` calls made on it.
         saved: ``(calls, model file, envs file, model SHA-256, envs SHA-256)`` of its last
             checkpoint, if any (the digests None for a checkpoint that recorded none).
@@ -259,6 +267,7 @@ class EdgeLearner:
     venv: DummyVecEnv
     window: deque[tuple[bool, float]]
     totals: list[int] = field(default_factory=lambda: [0, 0])
+    outcomes: dict[str, int] = field(default_factory=dict)
     calls: int = 0
     saved: tuple[int, str, str, str | None, str | None] | None = None
 
@@ -349,7 +358,8 @@ class PPOStudent:
         learner = self._learner(edge)
         before = self.counter.count
         learner.model.learn(interactions, reset_num_timesteps=False,
-                            callback=EpisodeWindow(learner.window, learner.totals))
+                            callback=EpisodeWindow(learner.window, learner.totals,
+                                                   learner.outcomes))
         learner.calls += 1
         used = self.counter.count - before
         rate, ret, se = window_stats(learner.window)
@@ -399,6 +409,11 @@ class PPOStudent:
         learner = self.learners.get((edge[0], edge[1]))
         return (0, 0) if learner is None else (learner.totals[0], learner.totals[1])
 
+    def outcomes(self, edge: Edge) -> dict[str, int]:
+        """How ``edge``'s episodes since the start ended: outcome -> episodes."""
+        learner = self.learners.get((edge[0], edge[1]))
+        return {} if learner is None else dict(sorted(learner.outcomes.items()))
+
     def save_policy(self, edge: Edge, path: str | os.PathLike[str]) -> None:
         """Save ``edge``'s PPO model as a stable-baselines3 zip, atomically."""
         atomic_write(path, model_bytes(self._learner(edge).model))
@@ -434,6 +449,7 @@ class PPOStudent:
                 "model": learner.saved[1], "envs": learner.saved[2],
                 "model_sha256": learner.saved[3], "envs_sha256": learner.saved[4],
                 "episodes": learner.totals[0], "successes": learner.totals[1],
+                "outcomes": dict(learner.outcomes),
                 "window": [[int(s), r] for s, r in learner.window],
             })
         return {
@@ -473,6 +489,7 @@ class PPOStudent:
             self.learners[edge] = EdgeLearner(
                 edge=edge, index=self._index[edge], seed=int(item["seed"]), model=model,
                 venv=venv, window=window, totals=[int(item["episodes"]), int(item["successes"])],
+                outcomes={str(k): int(v) for k, v in (item.get("outcomes") or {}).items()},
                 calls=int(item["calls"]), saved=(int(item["calls"]), item["model"], item["envs"],
                                                  item.get("model_sha256"),
                                                  item.get("envs_sha256")),

@@ -70,8 +70,16 @@ def test_a_run_learns_chains_evaluates_and_lays_out_its_directory(llm_json, tmp_
     assert edges[("!Unlocked(Door)", K2)]["status"] == "active"
     # every edge of the path has a policy: the run is evaluated on it at the budget
     assert data["evaluated_chain"] == PATHS[0]
-    evaluation = read_json(out / "stats.json")["evaluation"]
+    stats = read_json(out / "stats.json")
+    evaluation = stats["evaluation"]
     assert evaluation["episodes"] == 5 and data["success_rate"] == evaluation["success_rate"]
+    # how every training episode of an edge ended
+    for edge in stats["edges"]:
+        assert sum(edge["outcomes"].values()) == edge["episodes"] > 0
+        assert edge["outcomes"].get("success", 0) == edge["successes"]
+        assert set(edge["outcomes"]) <= {"success", "sibling", "avoid", "timeout", "ended",
+                                         "chain-failed"}
+    assert stats["edges"][0]["outcomes"] == {"success": stats["edges"][0]["episodes"]}
     # the directory
     names = {p.name for p in out.iterdir()}
     assert names == {"run.json", "checkpoint", "curves.csv", "policies", "result.json",
@@ -131,6 +139,8 @@ def test_resumed_run_ends_exactly_as_an_uninterrupted_one(llm_json, tmp_path):
     assert resumed.run() == whole
     assert (tmp_path / "whole" / "curves.csv").read_text() == \
         (tmp_path / "parts" / "curves.csv").read_text()
+    edges = [read_json(tmp_path / name / "stats.json")["edges"] for name in ("whole", "parts")]
+    assert edges[0] == edges[1]  # the outcome counts survive the checkpoint
 
 
 def test_the_graph_must_use_the_environments_atoms(tmp_path):
