@@ -407,7 +407,13 @@ def _previous(out: Path) -> dict[str, dict[str, Any]]:
 
 def _write_sweep(out: Path, header: Mapping[str, Any], records: Mapping[str, dict[str, Any]],
                  previous: Mapping[str, dict[str, Any]]) -> None:
-    """``sweep.json``: this run's jobs, then those of earlier runs it did not name."""
+    """``sweep.json``: this run's jobs, then those of other runs it did not name.
+
+    The other jobs' records are read from the file as it is now (``previous``, what it
+    held when this run started, where it cannot be read), so a second ``lgts
+    experiment`` on the same folder with other jobs (``--settings``, ``--seeds``) does
+    not write back stale records of the jobs the first one is running.
+    """
     old_header: dict[str, Any] = {}
     path = out / SWEEP_FILE
     if path.is_file():
@@ -415,8 +421,10 @@ def _write_sweep(out: Path, header: Mapping[str, Any], records: Mapping[str, dic
             old_header = read_json(path)
     settings = dict(old_header.get("settings") or {})
     settings.update(header.get("settings") or {})
+    now = {r["id"]: r for r in old_header.get("jobs") or []
+           if isinstance(r, dict) and isinstance(r.get("id"), str)}
     jobs = [dict(r) for r in records.values()]
-    jobs += [dict(r) for job_id, r in previous.items() if job_id not in records]
+    jobs += [dict(r) for job_id, r in (now or previous).items() if job_id not in records]
     data = {"format": SWEEP_FORMAT, **{k: v for k, v in header.items() if k != "settings"},
             "settings": settings, "jobs": jobs}
     write_json(path, data)

@@ -11,6 +11,7 @@ from lgts.errors import InputError
 from lgts.experiments.jobs import check_directory, job_state, pack, run_job, unpack
 from lgts.experiments.runners import SweepView, job_command
 from lgts.experiments.spec import load_sweep
+from lgts.io import read_json
 from tests.experiments.sweep_helpers import write_sweep
 
 
@@ -140,3 +141,22 @@ def test_status_lines_in_a_log():
     view.start({"a": {"id": "a", "status": "queued", "budget": 10}})
     view.draw()
     assert quiet.getvalue() == ""
+
+
+def test_sweep_json_keeps_what_another_run_on_the_folder_wrote(tmp_path):
+    # two lgts experiment runs on one folder with other jobs each (--settings a / b):
+    # the second must not write back the first one's job as it was when it started
+    from lgts.experiments.runners import SWEEP_FILE, _write_sweep
+
+    header = {"settings": {"a": {}, "b": {}}}
+    a, b = {"id": "a/lgts-seed0", "status": "running"}, {"id": "b/lgts-seed0", "status": "running"}
+    _write_sweep(tmp_path, header, {a["id"]: a}, {})                  # the first starts
+    _write_sweep(tmp_path, header, {b["id"]: b}, {a["id"]: a})        # the second starts
+    _write_sweep(tmp_path, header, {a["id"]: {**a, "status": "done"}}, {})
+    _write_sweep(tmp_path, header, {b["id"]: {**b, "status": "done"}}, {a["id"]: a})
+    jobs = {job["id"]: job["status"] for job in read_json(tmp_path / SWEEP_FILE)["jobs"]}
+    assert jobs == {a["id"]: "done", b["id"]: "done"}
+    (tmp_path / SWEEP_FILE).write_text("{not json")  # unreadable: what it held at the start
+    _write_sweep(tmp_path, header, {b["id"]: b}, {a["id"]: {**a, "status": "done"}})
+    jobs = {job["id"]: job["status"] for job in read_json(tmp_path / SWEEP_FILE)["jobs"]}
+    assert jobs == {b["id"]: "running", a["id"]: "done"}
