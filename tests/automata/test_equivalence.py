@@ -175,6 +175,14 @@ def test_rows_met_again_match_the_reference(seed):
         check(b, a)
 
 
+def _refining_pairs(rng):
+    """``(finer, coarser)`` and ``(coarser, finer)``: DFAs of ``f & g`` and of ``f``."""
+    f, g = _formula(rng), _formula(rng)
+    finer = to_dfa(F.And(f, g), minimize=rng.random() < 0.5)
+    coarser = to_dfa(f, minimize=rng.random() < 0.5)
+    return (finer, coarser), (coarser, finer)
+
+
 @pytest.mark.parametrize("seed", range(40))
 def test_pairing_matches_intersecting_every_two_guards(seed):
     # The pairing alone, on rows met in any order: each row of b keeps its trie and what
@@ -184,10 +192,7 @@ def test_pairing_matches_intersecting_every_two_guards(seed):
 
     rng = random.Random(9500 + seed)
     mgr = manager()
-    f, g = _formula(rng), _formula(rng)
-    finer = to_dfa(F.And(f, g), minimize=rng.random() < 0.5)
-    coarser = to_dfa(f, minimize=rng.random() < 0.5)
-    for a, b in ((finer, coarser), (coarser, finer)):
+    for a, b in _refining_pairs(rng):
         rows = [_Row(row, mgr.false) for row in b.out]
         several: list = []
         for _ in range(40):
@@ -208,10 +213,7 @@ def test_guards_inside_a_partners_guard_are_skipped_exactly(seed):
 
     rng = random.Random(9700 + seed)
     mgr = manager()
-    f, g = _formula(rng), _formula(rng)
-    finer = to_dfa(F.And(f, g), minimize=rng.random() < 0.5)
-    coarser = to_dfa(f, minimize=rng.random() < 0.5)
-    for a, b in ((finer, coarser), (coarser, finer)):
+    for a, b in _refining_pairs(rng):
         rows = [_Row(row, mgr.false) for row in b.out]
         several: list = []
         for _ in range(40):
