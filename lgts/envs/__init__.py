@@ -30,6 +30,7 @@ Examples:
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from typing import Any
 
@@ -115,15 +116,21 @@ def non_default_kwargs(env_id: str, kwargs: Mapping[str, Any]) -> dict[str, Any]
     """
     if env_id not in DOMAINS:
         return dict(kwargs)
+    defaults = _default_kwargs(env_id)
+    return {key: value for key, value in kwargs.items()
+            if key not in defaults or defaults[key] != value}
+
+
+@functools.cache
+def _default_kwargs(env_id: str) -> dict[str, Any]:
+    """The keywords an LgTS domain's constructor has defaults for, with those defaults."""
     import importlib
     import inspect
 
     module, _, name = DOMAINS[env_id][0].partition(":")
     parameters = inspect.signature(getattr(importlib.import_module(module), name)).parameters
-    defaults = {key: p.default for key, p in parameters.items()
-                if p.default is not inspect.Parameter.empty}
-    return {key: value for key, value in kwargs.items()
-            if key not in defaults or defaults[key] != value}
+    return {key: p.default for key, p in parameters.items()
+            if p.default is not inspect.Parameter.empty}
 
 
 _LAZY = {

@@ -525,8 +525,7 @@ def evaluate_run(
         if not all(isinstance(node, str) for node in chain):
             raise InputError(f"'chain' must be a list of node names, got {chain!r}")
     if not chain:  # a run that did not converge, finished before runs named the path
-        last = {(row["src"], row["dst"]): row["success_rate"] for row in read_curves(directory)}
-        chain = budget_chain(graph, last) or []
+        chain = budget_chain(graph, _last_success(directory)) or []
     if not chain:
         raise InputError(f"{directory}: the run did not reach the goal, and every path to "
                          "it has an edge that was never trained: there is no chain to "
@@ -611,8 +610,7 @@ def evaluate_path(
     else:
         assert to is not None
         to = resolve_node(to, graph.nodes)
-        last = {(row["src"], row["dst"]): row["success_rate"] for row in read_curves(directory)}
-        found = budget_chain(graph, last, to=to)
+        found = budget_chain(graph, _last_success(directory), to=to)
         if found is None:
             raise InputError(f"{directory}: every path to {to!r} has an edge that was never "
                              "trained")
@@ -623,6 +621,11 @@ def evaluate_path(
     evaluation = evaluate_chain(env_factory(config), graph, chain, policies, partial=True,
                                 **_evaluation_settings(config, episodes, seed))
     return evaluation, chain
+
+
+def _last_success(directory: Path) -> dict[Edge, float]:
+    """The success rate each trained edge last reported, from ``curves.csv``."""
+    return {(row["src"], row["dst"]): row["success_rate"] for row in read_curves(directory)}
 
 
 def _saved_policies(directory: Path, config: RunConfig, graph: SubgoalGraph,
