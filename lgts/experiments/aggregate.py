@@ -11,8 +11,9 @@ committed results without models are enough; ``spec_success_rate`` is optional i
 
 :func:`summarise` gives, for every setting, one :class:`ApproachSummary` per approach
 (interactions, success and spec success as mean and sample standard deviation over the
-trials, a trial being one finished run) and the graph edit distance between each LLM
-graph used and the oracle graph (:class:`GEDSummary`). :func:`success_curve` turns a
+trials, a trial being one finished run; Welch's t-test of each approach's interactions
+against LgTS's) and the graph edit distance between each LLM graph used and the oracle
+graph (:class:`GEDSummary`). :func:`success_curve` turns a
 run's learning curves into the chained success estimate against interactions.
 
 Imports neither torch nor stable-baselines3.
@@ -36,6 +37,8 @@ from lgts.rl.names import APPROACHES, LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHE
 from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
 
 SWEEP_FILE = "sweep.json"
+REFERENCE = "lgts"
+"""The approach the others' interactions are tested against (Welch's t-test)."""
 
 
 @dataclass
@@ -144,6 +147,10 @@ class ApproachSummary:
         trials: finished runs.
         reached: runs that reached the goal.
         wall_s: the mean wall-clock seconds of a run.
+        p_interactions: the two-sided p-value of Welch's t-test between this approach's
+            interactions and those of the setting's :data:`REFERENCE` approach (None for
+            the reference itself, or when either has fewer than 2 trials or neither
+            varies). A run that missed the goal counts its budget, as in the table.
     """
 
     approach: str
@@ -153,6 +160,7 @@ class ApproachSummary:
     trials: int
     reached: int
     wall_s: Stat
+    p_interactions: float | None = None
 
 
 @dataclass(frozen=True)
@@ -248,9 +256,39 @@ def summarise(collection: Collection, *, ged_timeout: float = 10.0) -> list[Sett
         known = list(APPROACHES)
         order = sorted({run.approach for run in setting.runs},
                        key=lambda a: (known.index(a) if a in known else len(known), a))
-        rows = [_row(a, [r for r in setting.runs if r.approach == a]) for a in order]
+        by_approach = {a: [float(r.result["interactions"]) for r in setting.runs
+                           if r.approach == a] for a in order}
+        reference = by_approach.get(REFERENCE, [])
+        rows = [_row(a, [r for r in setting.runs if r.approach == a],
+                     None if a == REFERENCE else welch_p(by_approach[a], reference))
+                for a in order]
         out.append(SettingSummary(setting, rows, _ged(setting, ged_timeout)))
     return out
+
+
+def welch_p(a: Sequence[float], b: Sequence[float]) -> float | None:
+    """The two-sided p-value of Welch's t-test between ``a`` and ``b``.
+
+    None when either sample has fewer than 2 values or neither varies (no test).
+
+    Examples:
+        >>> round(welch_p([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]), 4)
+        0.0213
+        >>> welch_p([1.0], [2.0, 3.0]) is None
+        True
+        >>> welch_p([5.0, 5.0], [7.0, 7.0]) is None
+        True
+    """
+    if len(a) < 2 or len(b) < 2 or (len(set(a)) == 1 and len(set(b)) == 1):
+        return None
+    import warnings
+
+    from scipy.stats import ttest_ind
+
+    with warnings.catch_warnings():  # samples that barely vary
+        warnings.simplefilter("ignore", RuntimeWarning)
+        p = float(ttest_ind(a, b, equal_var=False).pvalue)
+    return None if math.isnan(p) else p
 
 
 def success_curve(run: Run) -> list[tuple[int, float]]:
@@ -282,7 +320,7 @@ def success_curve(run: Run) -> list[tuple[int, float]]:
     return points
 
 
-def _row(approach: str, runs: Sequence[Run]) -> ApproachSummary:
+def _row(approach: str, runs: Sequence[Run], p: float | None = None) -> ApproachSummary:
     specs = [r.result["spec_success_rate"] for r in runs
              if r.result.get("spec_success_rate") is not None]
     return ApproachSummary(
@@ -293,6 +331,7 @@ def _row(approach: str, runs: Sequence[Run]) -> ApproachSummary:
         trials=len(runs),
         reached=sum(1 for r in runs if r.result.get("converged")),
         wall_s=Stat.of(float(r.stats["wall_s"]) for r in runs if "wall_s" in r.stats),
+        p_interactions=p,
     )
 
 

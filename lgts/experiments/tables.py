@@ -2,8 +2,10 @@ r"""The paper's tables from :func:`lgts.experiments.aggregate.summarise`: Markdo
 
 Per setting: approach, interactions (mean ± SD), success (mean ± SD), spec success
 (mean ± SD, where the runs report it), goal reached (runs) and trials, then the graph
-edit distance between the LLM graphs and the oracle graph. Markdown renders on a code
-host (GitHub tables); LaTeX uses booktabs (``\usepackage{booktabs}``).
+edit distance between the LLM graphs and the oracle graph, and Welch's t-test of each
+approach's interactions against LgTS's (a sentence under the table, a CSV column, the
+LaTeX caption). Markdown renders on a code host (GitHub tables); LaTeX uses booktabs
+(``\usepackage{booktabs}``).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import io
 import math
 from collections.abc import Mapping, Sequence
 
-from lgts.experiments.aggregate import SettingSummary, Stat
+from lgts.experiments.aggregate import REFERENCE, SettingSummary, Stat
 
 FORMATS = ("md", "csv", "latex")
 HEADER = ("approach", "interactions", "success", "spec success", "goal reached", "trials")
@@ -63,6 +65,10 @@ def markdown(summaries: Sequence[SettingSummary], *,
                 _md(row.spec_success, 2), f"{row.reached}/{row.trials}", str(row.trials),
             ]) + " |")
         lines.append("")
+        tests = _tests(summary)
+        if tests:
+            lines.append(tests)
+            lines.append("")
         if summary.ged is not None:
             lines.append(f"Graph edit distance, LLM graphs to the oracle graph: "
                          f"{_md(summary.ged.stat, 2)} over {summary.ged.stat.n} graph(s)"
@@ -89,7 +95,8 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
     writer.writerow(["setting", "env", "axis", "approach", "trials", "reached",
                      "interactions_mean", "interactions_sd", "success_mean", "success_sd",
                      "spec_success_mean", "spec_success_sd", "spec_success_n",
-                     "ged_mean", "ged_sd", "ged_graphs", "wall_s_mean"])
+                     "ged_mean", "ged_sd", "ged_graphs", "wall_s_mean",
+                     f"p_interactions_vs_{REFERENCE}"])
     for summary in summaries:
         s = summary.setting
         ged = summary.ged
@@ -101,7 +108,7 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
                 _num(row.spec_success.mean), _num(row.spec_success.sd), row.spec_success.n,
                 _num(None if ged is None else ged.stat.mean),
                 _num(None if ged is None else ged.stat.sd), 0 if ged is None else ged.stat.n,
-                _num(row.wall_s.mean),
+                _num(row.wall_s.mean), _num(row.p_interactions),
             ])
     return buffer.getvalue()
 
@@ -116,6 +123,9 @@ def latex(summaries: Sequence[SettingSummary], *, title: str = "") -> str:
         if summary.ged is not None:
             caption += (f" Graph edit distance of the LLM graphs to the oracle graph: "
                         f"{_tex(summary.ged.stat, 2)}.")
+        tests = _tests(summary)
+        if tests:
+            caption += " " + _tex_escape(tests)
         lines += [
             "\\begin{table}[t]",
             "\\centering",
@@ -131,6 +141,28 @@ def latex(summaries: Sequence[SettingSummary], *, title: str = "") -> str:
                          f"{row.trials} \\\\")
         lines += ["\\bottomrule", "\\end{tabular}", "\\end{table}", ""]
     return "\n".join(lines)
+
+
+def _tests(summary: SettingSummary) -> str:
+    """The sentence of Welch's t-tests against the reference approach ("" when none)."""
+    parts = [f"{row.approach} {_p(row.p_interactions)}" for row in summary.rows
+             if row.p_interactions is not None]
+    if not parts:
+        return ""
+    return (f"Welch's t-test of the interactions against {REFERENCE} (two-sided p): "
+            + ", ".join(parts) + ".")
+
+
+def _p(p: float) -> str:
+    """A p-value to two significant places, ``< 0.001`` below that.
+
+    Examples:
+        >>> [_p(v) for v in (0.2605, 0.0123, 0.0004)]
+        ['0.26', '0.012', '< 0.001']
+    """
+    if p < 0.001:
+        return "< 0.001"
+    return f"{p:.2g}" if p < 0.1 else f"{p:.2f}"
 
 
 def _describe(summary: SettingSummary) -> str:
