@@ -149,8 +149,9 @@ class ApproachSummary:
         wall_s: the mean wall-clock seconds of a run.
         p_interactions: the two-sided p-value of Welch's t-test between this approach's
             interactions and those of the setting's :data:`REFERENCE` approach (None for
-            the reference itself, or when either has fewer than 2 trials or neither
-            varies). A run that missed the goal counts its budget, as in the table.
+            the reference itself, or when either has fewer than 2 trials, no run that
+            reached the goal, or neither varies). A run that missed the goal counts its
+            budget, as in the table.
     """
 
     approach: str
@@ -256,14 +257,23 @@ def summarise(collection: Collection, *, ged_timeout: float = 10.0) -> list[Sett
         known = list(APPROACHES)
         order = sorted({run.approach for run in setting.runs},
                        key=lambda a: (known.index(a) if a in known else len(known), a))
-        by_approach = {a: [float(r.result["interactions"]) for r in setting.runs
-                           if r.approach == a] for a in order}
-        reference = by_approach.get(REFERENCE, [])
-        rows = [_row(a, [r for r in setting.runs if r.approach == a],
-                     None if a == REFERENCE else welch_p(by_approach[a], reference))
-                for a in order]
+        runs = {a: [r for r in setting.runs if r.approach == a] for a in order}
+        reference = _tested(runs.get(REFERENCE, []))
+        rows = [_row(a, runs[a], None if a == REFERENCE or not reference else
+                     welch_p(_tested(runs[a]), reference)) for a in order]
         out.append(SettingSummary(setting, rows, _ged(setting, ged_timeout)))
     return out
+
+
+def _tested(runs: Sequence[Run]) -> list[float]:
+    """The interactions of ``runs`` for a test, none when no run reached the goal.
+
+    A run that missed the goal counts its budget; where every run did, the sample holds
+    only budgets, which a test would compare, so there is none.
+    """
+    if not any(r.result.get("converged") for r in runs):
+        return []
+    return [float(r.result["interactions"]) for r in runs]
 
 
 def welch_p(a: Sequence[float], b: Sequence[float]) -> float | None:

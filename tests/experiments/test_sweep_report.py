@@ -59,17 +59,14 @@ def test_tables_of_loose_runs(runs):
     assert agts.spec_success == Stat(None, None, 0)  # optional in result.json
     assert agts.interactions == Stat(10000.0, 0.0, 3)
     assert small.ged is not None and small.ged.values == {"llm": 2.0} and small.ged.exact
-    # Welch against lgts: t = 5000 / 1000 on 1 degree of freedom (agts does not vary), whose
-    # t distribution is Cauchy's
     assert lgts.p_interactions is None
-    assert agts.p_interactions == pytest.approx(1 - 2 * math.atan(5) / math.pi)
+    assert agts.p_interactions is None  # agts never reached the goal: only budgets
     assert summaries[1].ged is None  # no oracle graph among its runs
     md = render(summaries, "md")
     assert "| lgts | 5,000 ± 1,414 | 0.95 ± 0.07 | 0.85 ± 0.07 | 2/2 | 2 |" in md
     assert "| agts | 10,000 ± 0 | 0.00 ± 0.00 | – | 0/3 | 3 |" in md
     assert "Graph edit distance, LLM graphs to the oracle graph: 2.00 over 1 graph(s)." in md
-    assert "Welch's t-test of the interactions against lgts (two-sided p): agts 0.13." in md
-    assert md.count("Welch's") == 1  # no test where lgts is alone
+    assert "Welch's" not in md
     assert "| lgts | 7 ± 0 | 1.00 ± 0.00 | – | 2/2 | 2 |" in md
     assert "| lgts | 9 | 1.00 | – | 1/1 | 1 |" in md  # one trial: no SD
     tex = render(summaries, "latex")
@@ -80,8 +77,29 @@ def test_tables_of_loose_runs(runs):
     assert rows[0].startswith("setting,env,axis,approach,trials,reached,interactions_mean")
     assert rows[1].startswith("LgTS-DoorKey-v0 size=7,LgTS-DoorKey-v0,,lgts,2,2,5000,")
     assert rows[0].endswith(",p_interactions_vs_lgts") and rows[1].endswith(",")
+
+
+def test_welch_test_against_lgts(tmp_path):
+    for seed, n in enumerate([4000, 6000]):
+        fake_run(tmp_path / f"lgts-{seed}", approach="lgts", seed=seed, interactions=n,
+                 success=1.0, converged=True, graph=LLM)
+    for seed in range(3):  # one of them reached the goal at its budget
+        fake_run(tmp_path / f"agts-{seed}", approach="agts", seed=seed, interactions=10000,
+                 success=1.0, converged=seed == 0, graph=ORACLE, graph_path="oracle.ltlf")
+    fake_run(tmp_path / "tscl-0", approach="tscl", seed=0, interactions=3000, success=1.0,
+             converged=True, graph=ORACLE, graph_path="oracle.ltlf")
+    (summary,) = summarise(collect(tmp_path))
+    lgts, agts, tscl = summary.rows
+    # t = 5000 / 1000 on 1 degree of freedom (agts does not vary), whose t distribution is
+    # Cauchy's
+    assert agts.p_interactions == pytest.approx(1 - 2 * math.atan(5) / math.pi)
+    assert lgts.p_interactions is None and tscl.p_interactions is None  # one trial
+    md = render([summary], "md")
+    assert "Welch's t-test of the interactions against lgts (two-sided p): agts 0.13.\n" in md
+    rows = render([summary], "csv").splitlines()
     assert float(rows[2].rsplit(",", 1)[1]) == pytest.approx(agts.p_interactions)
-    assert "agts 0.13." in tex
+    assert rows[3].endswith(",")
+    assert "agts 0.13." in render([summary], "latex")
 
 
 def test_success_curve_is_the_best_chain(runs):
