@@ -199,6 +199,8 @@ def loads_json(text: str, source: str) -> Any:
         raise InputError(f"{source}:{err.lineno}:{err.colno}: invalid JSON: {err.msg}") from None
     except RecursionError:
         raise InputError(f"{source}: invalid JSON: nested too deeply") from None
+    except InputError:  # NaN or an infinity (no_constant): already names the source
+        raise
     except ValueError as err:  # an integer over sys.get_int_max_str_digits() digits
         raise InputError(f"{source}: invalid JSON: {err}") from None
 

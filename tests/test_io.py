@@ -130,8 +130,9 @@ def test_write_json_refuses_nan(tmp_path):
 def test_read_json_errors_name_the_file(tmp_path, data, message):
     path = tmp_path / "in.json"
     path.write_bytes(data)
-    with pytest.raises(InputError, match=rf"^{path}.*{message}"):
+    with pytest.raises(InputError, match=rf"^{path}.*{message}") as caught:
         read_json(path)
+    assert str(caught.value).count(str(path)) == 1  # named once, not wrapped twice
 
 
 @pytest.mark.parametrize("data,message", [
