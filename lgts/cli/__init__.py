@@ -167,6 +167,8 @@ def describe_error(err: BaseException) -> str:
             return f"{where}: no such file"
         if isinstance(err, IsADirectoryError):
             return f"{where}: is a directory"
+        if isinstance(err, FileExistsError):  # lgts makes folders with exist_ok=True
+            return f"{where}: exists and is not a folder"
         return f"{where}: {err.strerror or type(err).__name__}"
     if isinstance(err, UnicodeDecodeError):
         return f"the input is not UTF-8 text ({err.reason} at byte {err.start})"

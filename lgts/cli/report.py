@@ -47,6 +47,11 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.experiments.aggregate import collect, summarise
     from lgts.experiments.tables import render
 
+    if args.output is not None and Path(args.output).exists() and not Path(args.output).is_dir():
+        from lgts.errors import OutputError
+
+        raise OutputError(f"{args.output}: not a folder (-o names the folder that gets "
+                          "report.md and the figures)")
     collection = collect(args.dir)
     summaries = summarise(collection, ged_timeout=args.ged_timeout)
     title = f"lgts report {args.dir}"

@@ -20,7 +20,6 @@ Imports neither torch nor stable-baselines3.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import os
@@ -32,8 +31,10 @@ from typing import Any
 from lgts.envs import non_default_kwargs
 from lgts.errors import InputError
 from lgts.io import read_json
+from lgts.rl.integrity import DamagedRunFile, reading
 from lgts.rl.names import APPROACHES, LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
-from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE
+from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE, read_curves
+from lgts.validate import check_float, check_int
 
 SWEEP_FILE = "sweep.json"
 
@@ -201,9 +202,7 @@ def collect(root: str | os.PathLike[str]) -> Collection:
     covered: set[Path] = set()
     axis = None
     for path in sweeps:
-        data = read_json(path)
-        if data.get("format") != "lgts.sweep/1":
-            raise InputError(f"{path}: not a sweep file (format {data.get('format')!r})")
+        data = _sweep_file(path)
         base = path.parent
         prefix = f"{base.relative_to(root).as_posix()}/" if many and base != root else ""
         axis = axis or data.get("axis")
@@ -321,18 +320,18 @@ def _ged(setting: SettingRuns, timeout: float) -> GEDSummary | None:
 
 def _read_run(directory: Path, setting: str, approach: str, graph_name: str, kind: str,
               seed: int) -> Run:
-    result = read_json(directory / RESULT_FILE)
-    stats = read_json(directory / STATS_FILE) if (directory / STATS_FILE).is_file() else {}
+    result = _result(directory / RESULT_FILE)
+    stats = _stats(directory / STATS_FILE) if (directory / STATS_FILE).is_file() else {}
     graph = None
     if (directory / RUN_FILE).is_file():
-        graph = read_json(directory / RUN_FILE).get("graph")
+        graph = _run_file(directory / RUN_FILE).get("graph")
     return Run(directory=directory, setting=setting, approach=approach, graph_name=graph_name,
                graph_kind=kind, seed=int(seed), result=result, stats=stats, graph=graph,
                curves=_curves(directory))
 
 
 def _loose_run(directory: Path) -> Run:
-    result = read_json(directory / RESULT_FILE)
+    result = _result(directory / RESULT_FILE)
     config = _config(directory)
     env = config.get("env", result.get("env", "?"))
     kwargs = non_default_kwargs(env, config.get("env_kwargs") or {})
@@ -343,24 +342,95 @@ def _loose_run(directory: Path) -> Run:
         kind = "llm" if approach in LLM_GRAPH_APPROACHES else "oracle"
     else:  # the graph file says: an llm.json or a spec
         kind = "llm" if graph_path.endswith(".json") else "oracle"
-    return _read_run(directory, setting, approach, Path(graph_path).stem or "graph", kind,
-                     int(result.get("seed", config.get("seed", 0))))
+    seed = result.get("seed", config.get("seed", 0))
+    with reading(directory / RESULT_FILE, "result file"):
+        check_int("seed", seed, low=0)
+    return _read_run(directory, setting, approach, Path(graph_path).stem or "graph", kind, seed)
 
 
 def _config(directory: Path) -> dict[str, Any]:
     if (directory / RUN_FILE).is_file():
-        return dict(read_json(directory / RUN_FILE).get("config") or {})
+        return dict(_run_file(directory / RUN_FILE).get("config") or {})
     return {}
 
 
+def _sweep_file(path: Path) -> dict[str, Any]:
+    """A ``sweep.json``, with the parts :func:`collect` reads checked."""
+    data = _object(path, "sweep file")
+    if data.get("format") != "lgts.sweep/1":
+        raise InputError(f"{path}: not a sweep file (format {data.get('format')!r})")
+    with reading(path, "sweep file"):
+        settings = data.get("settings") or {}
+        if not isinstance(settings, dict) or not all(isinstance(v, dict)
+                                                      for v in settings.values()):
+            raise InputError("'settings' must be a table of settings")
+        jobs = data.get("jobs", [])
+        if not isinstance(jobs, list) or not all(isinstance(job, dict) for job in jobs):
+            raise InputError("'jobs' must be a list of jobs")
+        for job in jobs:
+            for key in ("dir", "setting", "approach", "graph", "graph_kind"):
+                if not isinstance(job.get(key), str):
+                    raise InputError(f"job {job.get('id', '?')!r}: {key!r} must be a string")
+            check_int(f"job {job.get('id', '?')!r}: seed", job.get("seed"), low=0)
+    return data
+
+
+def _object(path: Path, what: str) -> dict[str, Any]:
+    """The JSON object in ``path``; anything else is an error naming the file."""
+    data = read_json(path)
+    if not isinstance(data, dict):
+        raise DamagedRunFile(f"{path}: damaged or hand-edited {what}: expected a JSON object, "
+                             f"got {type(data).__name__}")
+    return data
+
+
+def _result(path: Path) -> dict[str, Any]:
+    """``result.json``, with the values the report reads checked (an error names the file)."""
+    result = _object(path, "result file")
+    with reading(path, "result file"):
+        check_int("interactions", result.get("interactions"), low=0)
+        for key in ("success_rate", "spec_success_rate"):
+            if result.get(key) is not None:
+                check_float(key, result[key], low=0, high=1)
+        if not isinstance(result.get("converged", False), bool):
+            raise InputError(f"converged must be true or false, got {result['converged']!r}")
+        for key in ("env", "approach", "graph"):
+            if not isinstance(result.get(key, ""), str):
+                raise InputError(f"{key} must be a string, got {result[key]!r}")
+    return result
+
+
+def _stats(path: Path) -> dict[str, Any]:
+    """``stats.json``, with its wall-clock time checked."""
+    stats = _object(path, "stats file")
+    if stats.get("wall_s") is not None:
+        with reading(path, "stats file"):
+            check_float("wall_s", stats["wall_s"], low=0)
+    return stats
+
+
+def _run_file(path: Path) -> dict[str, Any]:
+    """``run.json``, with the settings the report reads checked."""
+    data = _object(path, "run file")
+    with reading(path, "run file"):
+        config = data.get("config") or {}
+        if not isinstance(config, dict):
+            raise InputError("'config' must be a table of run settings")
+        for key in ("env", "approach", "graph"):
+            if not isinstance(config.get(key, ""), str):
+                raise InputError(f"{key} must be a string, got {config[key]!r}")
+        if not isinstance(config.get("env_kwargs") or {}, dict):
+            raise InputError(f"env_kwargs must be a table, got {config['env_kwargs']!r}")
+        if data.get("graph") is not None and not isinstance(data["graph"], dict):
+            raise InputError(f"'graph' must be a JSON object, got {type(data['graph']).__name__}")
+    return data
+
+
 def _curves(directory: Path) -> list[dict[str, Any]]:
-    path = directory / CURVES_FILE
-    if not path.is_file():
+    if not (directory / CURVES_FILE).is_file():
         return []
-    with path.open(newline="", encoding="utf-8") as fh:
-        return [{"interactions": int(row["interactions"]), "src": row["src"],
-                 "dst": row["dst"], "success_rate": float(row["success_rate"])}
-                for row in csv.DictReader(fh)]
+    return [{"interactions": row["interactions"], "src": row["src"], "dst": row["dst"],
+             "success_rate": row["success_rate"]} for row in read_curves(directory)]
 
 
 def _graph_edges(run: Run) -> tuple[list[tuple[str, str]], str, str]:

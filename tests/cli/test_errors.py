@@ -75,7 +75,9 @@ def _parser_with(module, func):
     (RecursionError("maximum recursion depth exceeded"), "nested too deeply"),
     (MemoryError(), "out of memory"),
     (BrokenPipeError(32, "Broken pipe"), "standard output: the reader closed the pipe"),
-], ids=["oserror", "unicode", "recursion", "memory", "pipe"])
+    (FileExistsError(17, "File exists", "run/checkpoint"),
+     "run/checkpoint: exists and is not a folder"),
+], ids=["oserror", "unicode", "recursion", "memory", "pipe", "file-exists"])
 def test_standard_errors_are_described(error, message):
     assert message in cli.describe_error(error)
 

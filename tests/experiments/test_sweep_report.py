@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -135,6 +136,15 @@ def test_report_errors(tmp_path, capsys):
         collect(tmp_path / "nope")
 
 
+def test_report_output_that_is_a_file(tmp_path, runs, capsys):
+    target = tmp_path / "report.md"
+    target.write_text("kept")
+    assert lgts_cli.main(["report", str(runs), "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert f"{target}: not a folder (-o names the folder" in err and len(err.splitlines()) == 1
+    assert target.read_text() == "kept"
+
+
 def test_report_imports_no_torch(runs):
     code = ("import sys; from lgts.cli import main;"
             f"assert main(['report', {str(runs)!r}, '--format', 'csv']) == 0;"
@@ -156,3 +166,65 @@ def test_a_single_policy_run_curve_is_its_own_success():
             {"interactions": 20, "src": "s", "dst": "g", "success_rate": 0.9}]
     run = Run(Path("."), "x", "agrs", "oracle", "oracle", 0, {}, curves=rows, graph=graph)
     assert success_curve(run) == [(0, 0.0), (10, 0.3), (20, 0.9)]
+
+
+def _edit_json(path, change):
+    data = json.loads(path.read_text())
+    change(data)
+    path.write_text(json.dumps(data))
+
+
+@pytest.mark.parametrize("damage,message", [
+    (lambda d: (d / "result.json").write_text("[1]"),
+     r"result\.json: damaged or hand-edited result file: expected a JSON object, got list"),
+    (lambda d: _edit_json(d / "result.json", lambda r: r.pop("interactions")),
+     r"result\.json: interactions must be an integer >= 0, got None"),
+    (lambda d: _edit_json(d / "result.json", lambda r: r.update(success_rate="high")),
+     r"result\.json: success_rate must be a finite number in \[0, 1\], got 'high'"),
+    (lambda d: _edit_json(d / "result.json", lambda r: r.update(converged="yes")),
+     r"result\.json: converged must be true or false, got 'yes'"),
+    (lambda d: (d / "stats.json").write_text("[]"),
+     r"stats\.json: damaged or hand-edited stats file: expected a JSON object, got list"),
+    (lambda d: _edit_json(d / "stats.json", lambda s: s.update(wall_s="x")),
+     r"stats\.json: wall_s must be a finite number >= 0, got 'x'"),
+    (lambda d: (d / "run.json").write_text("[]"),
+     r"run\.json: damaged or hand-edited run file: expected a JSON object, got list"),
+    (lambda d: _edit_json(d / "run.json", lambda r: r["config"].update(env=5)),
+     r"run\.json: env must be a string, got 5"),
+    (lambda d: _edit_json(d / "run.json", lambda r: r["config"].update(env_kwargs=[1])),
+     r"run\.json: env_kwargs must be a table, got \[1\]"),
+    (lambda d: (d / "curves.csv").write_text("step,interactions\n1,2\n"),
+     r"curves\.csv: line 1: missing the column\(s\) edge, src"),
+    (lambda d: (d / "curves.csv").write_text(
+        (d / "curves.csv").read_text().replace(",1000,", ",abc,", 1)),
+     r"curves\.csv:2: damaged or hand-edited curves row \(ValueError"),
+    (lambda d: (d / "curves.csv").write_bytes(b"\xff\xfe"),
+     r"curves\.csv: not a UTF-8 text file"),
+], ids=["result-list", "result-no-interactions", "result-rate-text", "result-converged-text",
+        "stats-list", "stats-wall-text", "run-list", "run-env-int", "run-env-kwargs-list",
+        "curves-no-columns", "curves-text", "curves-binary"])
+def test_report_names_the_damaged_file(tmp_path, capsys, damage, message):
+    run = fake_run(tmp_path / "runs" / "lgts-0", approach="lgts", seed=0, interactions=4000,
+                   success=0.9, converged=True, graph=LLM, curves=[(1000, START, K2, 0.5)])
+    damage(run)
+    assert lgts_cli.main(["report", str(tmp_path / "runs")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "unexpected" not in err, err
+    assert re.search(message, err), err
+
+
+@pytest.mark.parametrize("change,message", [
+    (lambda s: s.update(jobs="x"), "'jobs' must be a list of jobs"),
+    (lambda s: s["jobs"][0].pop("dir"), "job 'a': 'dir' must be a string"),
+    (lambda s: s["jobs"][0].update(seed="0"), "job 'a': seed must be an integer >= 0, got '0'"),
+    (lambda s: s.update(settings="x"), "'settings' must be a table of settings"),
+], ids=["jobs-text", "job-without-dir", "job-seed-text", "settings-list"])
+def test_report_names_a_damaged_sweep_json(tmp_path, capsys, change, message):
+    sweep = {"format": "lgts.sweep/1", "settings": {"s": {"env": "LgTS-DoorKey-v0"}},
+             "jobs": [{"id": "a", "dir": "s/a", "setting": "s", "approach": "lgts",
+                       "graph": "llm", "graph_kind": "llm", "seed": 0}]}
+    change(sweep)
+    (tmp_path / "sweep.json").write_text(json.dumps(sweep))
+    assert lgts_cli.main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert f"sweep.json: {message}" in err and len(err.splitlines()) == 1, err
