@@ -123,15 +123,22 @@ def _cores() -> int:
 
 
 def _check_envs(sweep: Any) -> None:
+    """Refuse a setting whose environment or keywords training would refuse (names both)."""
     import lgts.envs
+    from lgts.errors import InputError, UnknownNameError
+    from lgts.rl.validate import check_env_kwargs
 
     for setting in sweep.settings:
+        where = f"{sweep.file}: setting {setting.name!r}"
+        if setting.env not in lgts.envs.ENV_IDS:
+            raise UnknownNameError("LgTS environment", setting.env, lgts.envs.ENV_IDS,
+                                   where=f"{where}: env")
+        check_env_kwargs(setting.env_kwargs, f"{where}: env_kwargs",
+                         f"keyword of {setting.env}")  # bounds first: size 10**5 is no grid
         try:
             lgts.envs.make(setting.env, **dict(setting.env_kwargs)).close()
-        except TypeError as err:
-            from lgts.errors import InputError
-
-            raise InputError(f"{sweep.file}: setting {setting.name!r}: {err}") from None
+        except (TypeError, ValueError) as err:  # the environment's own refusal (InputError too)
+            raise InputError(f"{where}: {str(err).splitlines()[0]}") from None
 
 
 def _dry_run(sweep: Any, jobs: list[dict[str, Any]], out: Path) -> str:

@@ -37,6 +37,7 @@ output folder, its :class:`~lgts.rl.rundir.RunConfig` and its graph.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from collections.abc import Iterable, Mapping, Sequence
@@ -45,7 +46,7 @@ from pathlib import Path
 from typing import Any
 
 from lgts.errors import InputError, UnknownNameError
-from lgts.validate import check_int
+from lgts.validate import MAX_SEED, check_int
 
 #: Top-level keys of a sweep file.
 TOP_KEYS = ("description", "budget", "seeds", "approaches", "train", "overrides", "axis",
@@ -54,6 +55,8 @@ TOP_KEYS = ("description", "budget", "seeds", "approaches", "train", "overrides"
 SETTING_KEYS = ("name", "env", "env_kwargs", "domain", "oracle", "llm", "axis")
 #: RunConfig fields a setting, a graph or the job itself fixes (not settable in ``[train]``).
 FIXED_FIELDS = ("env", "graph", "approach", "env_kwargs", "domain", "seed", "budget")
+#: The most seeds ``--seeds`` may list (a range expands to all of its seeds).
+MAX_SEEDS = 10_000
 #: RunConfig fields that are dicts: an approach's overrides are merged into ``[train]``'s.
 MERGED_FIELDS = ("ppo_kwargs", "teacher_config")
 
@@ -230,6 +233,9 @@ def load_sweep(
     settable = [n for n in names if n not in FIXED_FIELDS]
     train = _table(data.get("train", {}), "[train]", file)
     _known(train, settable, "run setting", f"{file}: [train]")
+    for key in MERGED_FIELDS:
+        if key in train:
+            _table(train[key], f"[train] {key}", file)
     overrides = _overrides(data, settable, APPROACHES, file)
     if budget is not None:
         _check_int("--budget", budget, 0, file)
@@ -271,6 +277,9 @@ def _overrides(data: Mapping[str, Any], settable: Sequence[str], approaches: Seq
             raise UnknownNameError("approach", approach, approaches, f"{file}: [overrides]")
         table = _table(table, f"[overrides.{approach}]", file)
         _known(table, [*settable, "budget"], "run setting", f"{file}: [overrides.{approach}]")
+        for key in MERGED_FIELDS:
+            if key in table:
+                _table(table[key], f"[overrides.{approach}] {key}", file)
         overrides[approach] = dict(table)
     return overrides
 
@@ -280,7 +289,7 @@ def _seeds(seed_list: Any, file: str) -> list[int]:
     if not isinstance(seed_list, list) or not seed_list:
         raise InputError(f"{file}: seeds must be a non-empty list of integers, got {seed_list!r}")
     for seed in seed_list:
-        _check_int("seed", seed, 0, file)
+        _check_int("seed", seed, 0, file, high=MAX_SEED)
     if len(set(seed_list)) != len(seed_list):
         raise InputError(f"{file}: seeds repeat: {seed_list!r}")
     return seed_list
@@ -352,6 +361,10 @@ def parse_seeds(text: str) -> list[int]:
         high = int(match.group(2)) if match.group(2) else low
         if high < low:
             raise InputError(f"--seeds: empty range {item!r}")
+        if high > MAX_SEED:
+            raise InputError(f"--seeds: seeds are at most {MAX_SEED}, got {item!r}")
+        if len(seeds) + high - low + 1 > MAX_SEEDS:
+            raise InputError(f"--seeds: more than {MAX_SEEDS:,} seeds ({text!r})")
         seeds.extend(range(low, high + 1))
     return seeds
 
@@ -364,9 +377,9 @@ def _setting(item: Any, index: int, base: Path, file: str) -> Setting:
         if not isinstance(item.get(key), str) or not item[key]:
             raise InputError(f"{where}: {key!r} (a non-empty string) is required")
     name = item["name"]
-    if not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
+    if not re.fullmatch(r"[A-Za-z0-9_.-]+", name) or name in (".", ".."):
         raise InputError(f"{where}: name {name!r} must use only letters, digits, '_', '.' "
-                         "and '-' (it names a folder)")
+                         "and '-', and not be '.' or '..' (it names a folder in the output)")
     where = f"{file}: setting {name!r}"
     env_kwargs = _table(item.get("env_kwargs", {}), f"setting {name!r} env_kwargs", file)
     domain = item.get("domain")
@@ -385,10 +398,14 @@ def _setting(item: Any, index: int, base: Path, file: str) -> Setting:
     if not isinstance(llm_items, list) or not all(isinstance(p, str) for p in llm_items):
         raise InputError(f"{where}: llm must be a path or a list of paths, got {llm_items!r}")
     paths = [_resolve(base, p, where) for p in llm_items]
+    for i, path in enumerate(paths):
+        if path in paths[:i]:
+            raise InputError(f"{where}: llm lists {llm_items[i]} twice (as {path})")
     llm = tuple(GraphSource(n, "llm", p) for n, p in zip(_graph_names(paths), paths))
     axis = item.get("axis")
-    if axis is not None and (isinstance(axis, bool) or not isinstance(axis, (int, float))):
-        raise InputError(f"{where}: axis must be a number, got {axis!r}")
+    if axis is not None and (isinstance(axis, bool) or not isinstance(axis, (int, float))
+                             or (isinstance(axis, float) and not math.isfinite(axis))):
+        raise InputError(f"{where}: axis must be a finite number, got {axis!r}")
     return Setting(name=name, env=item["env"], env_kwargs=env_kwargs, domain=domain,
                    oracle=oracle, llm=llm, axis=axis)
 
@@ -428,5 +445,5 @@ def _known(table: Mapping[str, Any], valid: Iterable[str], kind: str, where: str
             raise UnknownNameError(kind, key, valid, where)
 
 
-def _check_int(name: str, value: Any, low: int, file: str) -> None:
-    check_int(f"{file}: {name}", value, low=low)
+def _check_int(name: str, value: Any, low: int, file: str, high: int | None = None) -> None:
+    check_int(f"{file}: {name}", value, low=low, high=high)

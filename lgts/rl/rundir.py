@@ -22,7 +22,14 @@ from lgts.envs.edge_task import DEFAULT_HORIZON
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import Edge, SubgoalGraph
 from lgts.io import MAX_JSON_BYTES, read_json, read_text
-from lgts.names import SHAPING_NAMES, TSCL_TASK_SETS, Shaping, StrategyName, TsclTaskSet
+from lgts.names import (
+    SHAPING_NAMES,
+    STRATEGY_NAMES,
+    TSCL_TASK_SETS,
+    Shaping,
+    StrategyName,
+    TsclTaskSet,
+)
 from lgts.rl.evaluate import DEFAULT_EPISODES
 from lgts.rl.integrity import reading
 from lgts.rl.names import (  # noqa: F401  (re-exported: the approach names live there)
@@ -135,6 +142,8 @@ class RunConfig:
             raise UnknownNameError("approach", str(self.approach), APPROACHES)
         if self.teacher is None:
             object.__setattr__(self, "teacher", default_teacher(self.approach))
+        if self.teacher not in STRATEGY_NAMES:
+            raise UnknownNameError("teacher strategy", str(self.teacher), STRATEGY_NAMES)
         if self.full_horizon is not None:
             check_int("full_horizon", self.full_horizon, low=1)
         if self.shaping not in SHAPING_NAMES:

@@ -68,6 +68,26 @@ def test_bad_input(tmp_path, capsys, args, message):
     assert message in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("LgTS-DoorKey-v0", "LgTS-DoorKy-v0",
+     "tiny.toml: setting 'doorkey7': env: unknown LgTS environment 'LgTS-DoorKy-v0'; did you "
+     "mean 'LgTS-DoorKey-v0'?"),
+    ("size = 7", "size = 100000",  # refused by its bound, before a grid is allocated
+     "tiny.toml: setting 'doorkey7': env_kwargs size must be an integer in [1, 64], got 100000"),
+    ("size = 7", "size = 3",
+     "tiny.toml: setting 'doorkey7': size must be at least 7 for DoorKeyEnv, got 3"),
+    ("size = 7", "sizee = 7",
+     "tiny.toml: setting 'doorkey7': env_kwargs: unknown keyword of LgTS-DoorKey-v0 'sizee'; "
+     "did you mean 'size'?"),
+], ids=["env", "huge-size", "small-size", "keyword"])
+def test_bad_environment_names_the_file_and_setting(tmp_path, capsys, old, new, message):
+    path = write_sweep(tmp_path)
+    path.write_text(path.read_text().replace(old, new, 1))
+    status, _, err = run(capsys, "experiment", path, "--dry-run")
+    assert status == 2 and len(err.splitlines()) == 1, err
+    assert message in err
+
+
 def test_bad_environment_and_changed_settings(tmp_path, capsys):
     path = write_sweep(tmp_path)
     text = path.read_text()

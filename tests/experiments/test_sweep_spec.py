@@ -86,7 +86,7 @@ def test_bad_values(tmp_path):
     path = write_sweep(tmp_path)
     with pytest.raises(UnknownNameError, match="unknown approach 'lgs'; did you mean 'lgts'"):
         load_sweep(path, approaches=["lgs"])
-    with pytest.raises(InputError, match="seed must be an integer >= 0, got -1"):
+    with pytest.raises(InputError, match=r"seed must be an integer in \[0, 4294967295\], got -1"):
         load_sweep(path, seeds=[-1])
     text = path.read_text()
     path.write_text(text.replace('llm = ["llm.json"]', 'llm = ["missing.json"]'))
@@ -97,6 +97,29 @@ def test_bad_values(tmp_path):
         load_sweep(path)
     path.write_text(text.replace("budget = 1536", "budget = = 3"))
     with pytest.raises(InputError, match=r"tiny.toml: invalid TOML: .*line 3, column 10"):
+        load_sweep(path)
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("ppo_kwargs = { n_steps = 64, batch_size = 64, n_epochs = 2 }", "ppo_kwargs = 'x'",
+     "tiny.toml: [train] ppo_kwargs must be a table, got 'x'"),
+    ("[train]", "[overrides.lgts]\nteacher_config = 5\n[train]",
+     "tiny.toml: [overrides.lgts] teacher_config must be a table, got 5"),
+    ("seeds = [0, 1]", "seeds = [99999999999]",
+     "tiny.toml: seed must be an integer in [0, 4294967295], got 99999999999"),
+    ('name = "doorkey7"', 'name = ".."', "name '..' must use only letters"),
+    ('name = "doorkey7"', 'name = "."', "name '.' must use only letters"),
+    ('llm = ["llm.json"]', 'llm = ["llm.json", "./llm.json"]', "llm lists ./llm.json twice"),
+    ('llm = ["llm.json"]', 'llm = ["llm.json"]\naxis = nan', "axis must be a finite number"),
+    ("[train]", "[train]\nteacher = 'epsilon-gredy'",
+     "unknown teacher strategy 'epsilon-gredy'; did you mean 'epsilon-greedy'?"),
+], ids=["train-table", "override-table", "seed-range", "name-dotdot", "name-dot",
+        "llm-twice", "axis-nan", "teacher"])
+def test_bad_values_of_the_file(tmp_path, old, new, message):
+    path = write_sweep(tmp_path)
+    assert old in path.read_text()
+    path.write_text(path.read_text().replace(old, new, 1))
+    with pytest.raises(InputError, match=re.escape(message)):
         load_sweep(path)
 
 
@@ -118,6 +141,10 @@ def test_lists():
         parse_seeds("x")
     with pytest.raises(InputError, match="comma-separated"):
         parse_list("lgts,,agts", "--approaches")
+    with pytest.raises(InputError, match="seeds are at most 4294967295, got '0-99999999999'"):
+        parse_seeds("0-99999999999")  # refused before the range is expanded
+    with pytest.raises(InputError, match="more than 10,000 seeds"):
+        parse_seeds("0-5000,6000-12000")
 
 
 def test_settings_keeps_the_named_settings_in_file_order(tmp_path):
