@@ -221,8 +221,11 @@ class SubgoalGraph:
             }
             edges = tuple((str(e["src"]), str(e["dst"])) for e in data["edges"])
             start, goal = str(data["start"]), str(data["goal"])
-        except (KeyError, TypeError) as err:
-            raise InputError(f"{file}: not a sub-goal graph: missing or malformed {err}") from None
+        except KeyError as err:
+            raise InputError(f"{file}: not a sub-goal graph: missing key {err}") from None
+        except TypeError as err:
+            raise InputError(f"{file}: not a sub-goal graph: a value of the wrong type ({err})"
+                             ) from None
         avoid = parse(str(data.get("avoid", "false")), file=f"{file}: avoid")
         return cls(labels, edges, start, goal, avoid, str(data.get("source", "")))
 

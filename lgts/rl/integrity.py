@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -58,9 +59,19 @@ def reading(path: str | os.PathLike[str], what: str) -> Iterator[None]:
         raise DamagedRunFile(f"{missing}: missing (the {what} {path} needs it)") from None
     except (KeyError, IndexError, TypeError, ValueError, AttributeError, EOFError,
             OverflowError, RecursionError, AssertionError) as err:
-        detail = " ".join(str(err).split())[:200]
+        detail = _detail(err)
         raise DamagedRunFile(f"{path}: damaged or hand-edited {what} ({type(err).__name__}"
                              f"{': ' + detail if detail else ''})") from None
+
+
+#: A Python object's default repr (``<_io.BytesIO object at 0x7f...>``), which a loader's
+#: message may quote for the in-memory file it was given.
+_OBJECT_REPR = re.compile(r"<[\w.]+ object at 0x[0-9a-fA-F]+>")
+
+
+def _detail(err: BaseException) -> str:
+    """``err``'s message on one line, at most 200 characters, with no object reprs."""
+    return " ".join(_OBJECT_REPR.sub("", str(err)).split())[:200]
 
 
 def read_checked(path: Path, expected: str | None, what: str) -> bytes:
@@ -93,7 +104,7 @@ def unpickle(data: bytes, path: Path, what: str) -> Any:
         return pickle.loads(data)
     except Exception as err:
         raise DamagedRunFile(f"{path}: damaged {what} ({type(err).__name__}: "
-                             f"{' '.join(str(err).split())[:200]})") from None
+                             f"{_detail(err)})") from None
 
 
 @contextmanager

@@ -128,6 +128,13 @@ class JobConfig:
         for name, low in (("budget", 1), ("seed", 0), ("eval_episodes", 0),
                           ("max_attempts", 1)):
             check_int(name, getattr(self, name), low=low)
+        # the training run's own checks, made now: not after the LLM step and the pictures
+        from lgts.rl.validate import RUN_CHECKS, check_env_kwargs, check_ppo_kwargs
+
+        for name in ("seed", "eval_episodes", "threads"):
+            RUN_CHECKS[name](name, getattr(self, name))
+        check_env_kwargs(self.env_kwargs)
+        check_ppo_kwargs(self.ppo_kwargs)
         if self.ged_timeout is not None:
             check_float("ged_timeout", self.ged_timeout, low=0, low_open=True)
 
@@ -182,14 +189,19 @@ class MainJob:
         from dataclasses import replace
 
         directory = Path(directory)
-        if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
+        if directory.exists() and not directory.is_dir():
+            raise InputError(f"{directory}: not a folder; choose another folder for the job")
+        if directory.exists() and any(directory.iterdir()):
             raise InputError(f"{directory}: the folder is not empty; continue the job in it "
                              "with --resume, or choose another folder")
         job = cls(directory, config, say)
         env = config.env or env_for_domain(job.domain.name)
         import lgts.envs
+        from lgts.rl.validate import check_env, make_checked_env
 
-        lgts.envs.make(env, **dict(config.env_kwargs)).close()  # a bad id or keyword fails here
+        check_env(env, config.env_kwargs)  # an id training refuses, a keyword out of bounds
+        make_checked_env(lambda: lgts.envs.make(env, **dict(config.env_kwargs)),
+                         env, config.env_kwargs).close()  # a size below the minimum
         domain = config.domain
         if Path(domain).exists():  # a path: keep it valid from any working directory
             domain = str(Path(domain).resolve())

@@ -104,7 +104,9 @@ def prepare_new_run(directory: str | os.PathLike[str], config: RunConfig,
         InputError: ``directory`` exists and is not an empty directory.
     """
     directory = Path(directory)
-    if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
+    if directory.exists() and not directory.is_dir():
+        raise InputError(f"{directory}: not a directory; choose another run directory")
+    if directory.exists() and any(directory.iterdir()):
         raise InputError(f"{directory}: the run directory is not empty; continue the run "
                          "in it with --resume, or choose another directory")
     if graph is None:

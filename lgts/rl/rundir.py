@@ -230,7 +230,7 @@ def read_run(directory: str | os.PathLike[str]) -> tuple[RunConfig, SubgoalGraph
         if not isinstance(data.get("config"), dict):
             raise InputError("'config' must be a table of run settings")
         config = RunConfig.from_dict(data["config"])
-        graph = SubgoalGraph.from_json(data["graph"], file=str(path))
+        graph = SubgoalGraph.from_json(data["graph"], file="key 'graph'")  # reading names path
     return config, graph
 
 

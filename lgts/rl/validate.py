@@ -204,6 +204,8 @@ def check_run_settings(config: Any) -> None:
     """
     check_env_kwargs(config.env_kwargs)
     check_ppo_kwargs(config.ppo_kwargs)
+    if not isinstance(config.env, str) or not config.env:
+        raise InputError(f"env must be an environment id, got {config.env!r}")
     if not isinstance(config.graph, str) or not config.graph:
         raise InputError(f"graph must be a file name, got {config.graph!r}")
     for name, check in RUN_CHECKS.items():

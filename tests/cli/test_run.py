@@ -111,17 +111,31 @@ def test_report_of_a_converged_run(job, tmp_path, capsys):
     (["doorkey", "--budget", "0"], "budget must be an integer >= 1"),
     (["doorkey", "--env", "LgTS-DoorKey-v1"], "LgTS-DoorKey-v0"),
     (["doorkey", "--env-kwargs", "size=5"], "size must be at least 7"),
+    (["doorkey", "--env-kwargs", "size=100000"], "size must be an integer in [1, 64]"),
+    (["doorkey", "--ppo", "n_epochss=3"], "unknown PPO setting 'n_epochss'; did you mean"),
+    (["doorkey", "--threads", "0"], "threads must be an integer in [1, 256], got 0"),
+    (["doorkey", "--seed", "99999999999"], "seed must be an integer in [0, 4294967295]"),
+    (["doorkey", "--env", "CartPole-v1"], "unknown LgTS environment 'CartPole-v1'"),
     (["doorkey_synonyms"], "pass --env"),
     (["doorkey", "--replay", "missing.json"], "missing.json: no such file"),
     ([], "DOMAIN required"),
-], ids=["domain", "model", "replay-model", "budget", "env", "size", "no-env", "replay-file",
-        "no-domain"])
+], ids=["domain", "model", "replay-model", "budget", "env", "size", "huge-size", "ppo",
+        "threads", "seed", "not-lgts-env", "no-env", "replay-file", "no-domain"])
 def test_bad_input_exits_2(args, message, tmp_path, capsys):
     assert main("run", *args, "--out", tmp_path / "job") == 2
     err = capsys.readouterr().err
     assert message in err, err
-    assert "Traceback" not in err
+    assert "Traceback" not in err and len(err.splitlines()) == 1, err
     assert not (tmp_path / "job").exists()
+
+
+def test_a_file_in_place_of_the_job_folder(tmp_path, capsys):
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    assert main("run", "doorkey", "--out", target) == 2
+    err = capsys.readouterr().err
+    assert f"{target}: not a folder; choose another folder for the job" in err, err
+    assert target.read_text() == "mine"
 
 
 def test_non_empty_folder_needs_resume(tmp_path, capsys):

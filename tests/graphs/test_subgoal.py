@@ -103,8 +103,11 @@ def test_json_round_trip():
 
 
 def test_from_json_errors():
-    with pytest.raises(InputError, match="x.json: not a sub-goal graph"):
+    with pytest.raises(InputError, match="x.json: not a sub-goal graph: missing key 'edges'$"):
         SubgoalGraph.from_json({"nodes": []}, file="x.json")
+    with pytest.raises(InputError, match=r"x.json: not a sub-goal graph: a value of the wrong "
+                                         r"type \('int' object is not iterable\)$"):
+        SubgoalGraph.from_json({"nodes": 5}, file="x.json")
     bad = {"nodes": [{"name": "a", "label": "a &"}], "edges": [], "start": "a", "goal": "a"}
     with pytest.raises(InputError, match="node a"):
         SubgoalGraph.from_json(bad)

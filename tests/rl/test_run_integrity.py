@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import tempfile
@@ -9,7 +10,7 @@ import tempfile
 import pytest
 
 from lgts.errors import InputError, UnknownNameError
-from lgts.rl.integrity import LOCK_FILE, DamagedRunFile, acquire, release
+from lgts.rl.integrity import LOCK_FILE, DamagedRunFile, acquire, reading, release
 from lgts.rl.run import TrainingRun
 from lgts.rl.rundir import RunConfig, read_curves, read_run
 
@@ -202,6 +203,39 @@ def test_hand_edited_run_files_are_named(run_dir, name, text, message):
     path.write_text(text)
     with pytest.raises(InputError, match=rf"{path}.*{message}"):
         TrainingRun.open(run_dir)
+
+
+def test_an_environment_that_is_no_id_is_named(run_dir):
+    path = run_dir / "run.json"
+    _edit_json(path, lambda d: d["config"].update(env=5))
+    with pytest.raises(InputError, match=rf"^{path}: env must be an environment id, got 5$"):
+        read_run(run_dir)
+
+
+def test_a_malformed_graph_of_run_json_is_named_once(run_dir):
+    path = run_dir / "run.json"
+    _edit_json(path, lambda d: d.update(graph={"nodes": 5}))
+    with pytest.raises(InputError, match=rf"^{path}: key 'graph': not a sub-goal graph: "
+                                         "a value of the wrong type") as info:
+        read_run(run_dir)
+    assert str(info.value).count(str(path)) == 1
+
+
+def test_a_loader_message_loses_its_object_reprs(tmp_path):
+    path = tmp_path / "00-a--b.zip"
+    with pytest.raises(DamagedRunFile) as info, reading(path, "policy"):
+        raise ValueError(f"Error: the file {io.BytesIO()} wasn't a zip-file")
+    assert str(info.value) == (f"{path}: damaged or hand-edited policy (ValueError: Error: "
+                               "the file wasn't a zip-file)")
+
+
+def test_a_file_in_place_of_the_run_directory_is_named(llm_json, tmp_path):
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    with pytest.raises(InputError, match=rf"^{target}: not a directory; choose another run "
+                                         "directory$"):
+        TrainingRun.create(target, RunConfig(graph=str(llm_json), **SMALL))
+    assert target.read_text() == "mine"
 
 
 def test_run_settings_hand_edited_to_bad_values_are_named(run_dir):
