@@ -28,6 +28,7 @@ from __future__ import annotations
 import http.client
 import ipaddress
 import json
+import math
 import os
 import threading
 import time
@@ -325,9 +326,11 @@ class OpenAIBackend:
                 after = err.headers.get("Retry-After") if err.headers else None
                 if after:
                     try:
-                        wait = min(max(float(after), wait), self.max_backoff)
-                    except ValueError:
-                        pass
+                        asked = float(after)
+                    except ValueError:  # an HTTP date, or nonsense: keep the backoff
+                        asked = wait
+                    if math.isfinite(asked):  # NaN would reach time.sleep
+                        wait = min(max(asked, wait), self.max_backoff)
             except (TimeoutError, _Deadline):
                 last = f"no answer within {self.timeout:g} s"
             except urllib.error.URLError as err:

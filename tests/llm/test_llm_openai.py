@@ -81,6 +81,15 @@ def test_429_honours_retry_after(fake_openai):
     assert slept == [2.0]
 
 
+@pytest.mark.parametrize("after", ["NaN", "nan", "inf", "-5", "Wed, 21 Oct 2015 07:28:00 GMT"])
+def test_429_with_a_retry_after_that_is_no_wait_keeps_the_backoff(fake_openai, after):
+    fake_openai.script(status(429, "slow down", {"Retry-After": after}), answer("ok"))
+    slept = []
+    backend = _backend(fake_openai, sleep=slept.append, backoff=0.1)
+    assert backend.complete(_messages(), temperature=0, seed=0).text == "ok"
+    assert slept == [0.1]
+
+
 def test_retries_exhausted_names_url(fake_openai):
     fake_openai.script(*[status(503, "unavailable")] * 3)
     backend = _backend(fake_openai, retries=2)
