@@ -82,6 +82,7 @@ from lgts.rl.rundir import (
     env_factory,
     policy_file,
     read_run,
+    refuse_lost_checkpoint,
     run_seeds,
 )
 from lgts.rl.student import (
@@ -274,6 +275,7 @@ class PolicyRun:
 
         directory = Path(directory)
         config, graph = read_run(directory)
+        refuse_lost_checkpoint(directory)
         configure_torch(config.threads)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         state_path = directory / CHECKPOINT_DIR / STATE_FILE

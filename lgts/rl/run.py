@@ -25,7 +25,9 @@ run would have: the same seed gives the same ``result.json``, resumed or not.
 The environment pickles are loaded on resume: resume only runs you trust (your own).
 ``state.json`` records the SHA-256 of every file it names and the settings of
 ``run.json``; a damaged file or an edited ``run.json`` is refused on resume, naming the
-file (:mod:`lgts.rl.integrity`). One process at a time runs a run directory (a lock on
+file (:mod:`lgts.rl.integrity`). A run without ``state.json`` starts over on resume,
+unless ``curves.csv`` or ``result.json`` shows it had one (then the lost checkpoint is an
+error, not a reason to replace the run). One process at a time runs a run directory (a lock on
 ``.lock`` in it, held while :meth:`TrainingRun.run` runs).
 
 Seeds: the run's seed is split (numpy ``SeedSequence.spawn``) into the teacher's, the
@@ -70,6 +72,7 @@ from lgts.rl.rundir import (
     policy_file,
     read_curves,
     read_run,
+    refuse_lost_checkpoint,
     run_seeds,
 )
 from lgts.rl.student import EdgePolicy, PPOStudent
@@ -197,6 +200,7 @@ class TrainingRun:
         config, graph = read_run(directory)
         with reading(directory / RUN_FILE, "run file"):
             check_env(config.env, config.env_kwargs)
+        refuse_lost_checkpoint(directory)
         configure_torch(config.threads)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         state_path = directory / CHECKPOINT_DIR / STATE_FILE

@@ -31,7 +31,7 @@ from lgts.names import (
     TsclTaskSet,
 )
 from lgts.rl.evaluate import DEFAULT_EPISODES
-from lgts.rl.integrity import reading
+from lgts.rl.integrity import DamagedRunFile, reading
 from lgts.rl.names import (  # noqa: F401  (re-exported: the approach names live there)
     APPROACHES,
     LLM_GRAPH_APPROACHES,
@@ -232,6 +232,25 @@ def read_run(directory: str | os.PathLike[str]) -> tuple[RunConfig, SubgoalGraph
         config = RunConfig.from_dict(data["config"])
         graph = SubgoalGraph.from_json(data["graph"], file="key 'graph'")  # reading names path
     return config, graph
+
+
+def refuse_lost_checkpoint(directory: str | os.PathLike[str]) -> None:
+    """Refuse to start a run over when its checkpoint is gone but its progress is not.
+
+    A run without ``checkpoint/state.json`` was killed before its first checkpoint and
+    starts over on resume; ``curves.csv`` (written after each ``state.json``) or
+    ``result.json`` show that it had one, which starting over would replace.
+
+    Raises:
+        DamagedRunFile: ``state.json`` is missing and one of those files is there.
+    """
+    directory = Path(directory)
+    state = directory / CHECKPOINT_DIR / STATE_FILE
+    left = [name for name in (CURVES_FILE, RESULT_FILE) if (directory / name).is_file()]
+    if not state.is_file() and left:
+        raise DamagedRunFile(f"{state}: missing, but the run has made progress ("
+                             f"{' and '.join(left)}), which starting over would replace: "
+                             "restore the checkpoint, or train a new run in another directory")
 
 
 def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:

@@ -179,6 +179,20 @@ def test_damaged_files_without_digests_are_named_too(run_dir, key, damage, messa
         TrainingRun.open(run_dir)
 
 
+@pytest.mark.parametrize("approach", ["lgts", "lfs"])
+def test_a_lost_checkpoint_does_not_start_the_run_over(run_dir, approach):
+    state = run_dir / "checkpoint" / "state.json"
+    state.unlink()
+    _edit_json(run_dir / "run.json", lambda d: d["config"].update(approach=approach))
+    curves = (run_dir / "curves.csv").read_bytes()
+    from lgts.rl.approaches import open_run
+
+    with pytest.raises(DamagedRunFile, match=rf"^{state}: missing, but the run has made "
+                                             r"progress \(curves.csv\)"):
+        open_run(run_dir)
+    assert (run_dir / "curves.csv").read_bytes() == curves
+
+
 def test_a_missing_model_is_named_once(run_dir):
     path = _edge_file(run_dir, "model")
     path.unlink()
