@@ -187,14 +187,23 @@ def decode_text(raw: bytes, source: str) -> str:
 def loads_json(text: str, source: str) -> Any:
     """Parse JSON text; an error names ``source`` (with line and column where known).
 
-    Integers of more than Python's digit limit, NaN and infinities, and nesting deeper
-    than the parser's recursion limit are errors, not tracebacks.
+    Integers of more than Python's digit limit, NaN and infinities, a key given twice in
+    one object (JSON leaves its meaning open; Python would keep the last silently), and
+    nesting deeper than the parser's recursion limit are errors, not tracebacks.
     """
     def no_constant(name: str) -> Any:
         raise InputError(f"{source}: invalid JSON: {name} is not a JSON number")
 
+    def unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        obj = dict(pairs)
+        if len(obj) < len(pairs):
+            keys = [key for key, _ in pairs]
+            twice = next(key for i, key in enumerate(keys) if key in keys[:i])
+            raise InputError(f"{source}: invalid JSON: key {twice!r} appears twice in one object")
+        return obj
+
     try:
-        return json.loads(text, parse_constant=no_constant)
+        return json.loads(text, parse_constant=no_constant, object_pairs_hook=unique)
     except json.JSONDecodeError as err:
         raise InputError(f"{source}:{err.lineno}:{err.colno}: invalid JSON: {err.msg}") from None
     except RecursionError:

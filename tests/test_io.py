@@ -126,7 +126,9 @@ def test_write_json_refuses_nan(tmp_path):
     (b'{"n": ' + b"9" * 5000 + b"}", "invalid JSON: Exceeds the limit"),
     (b'{"x": NaN}', "NaN is not a JSON number"),
     (b'{"x": 1,}', r":1:9: invalid JSON"),
-], ids=["binary", "deep", "huge-int", "nan", "syntax"])
+    (b'{"a": {"paths": [], "paths": [1]}}', "invalid JSON: key 'paths' appears twice in one "
+                                            "object"),
+], ids=["binary", "deep", "huge-int", "nan", "syntax", "duplicate-key"])
 def test_read_json_errors_name_the_file(tmp_path, data, message):
     path = tmp_path / "in.json"
     path.write_bytes(data)
