@@ -226,8 +226,9 @@ def load_llm_json(
     else:
         if "responses" in data:
             responses, key = data["responses"], "responses"
-            if not isinstance(responses, list) or not all(isinstance(r, str) for r in responses):
-                raise InputError(f"{path}: key 'responses' must be a list of strings")
+            if not isinstance(responses, list) or not responses or \
+                    not all(isinstance(r, str) for r in responses):
+                raise InputError(f"{path}: key 'responses' must be a non-empty list of strings")
         else:
             key = "attempts"
             responses = [a.get("response") for a in attempts]

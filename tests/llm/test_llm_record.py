@@ -101,7 +101,8 @@ BAD = [
      r"key 'paths': path 1, state 1: a path must begin with the start state"),
     ({"domain": "doorkey", "responses": ["no paths here"]}, InputError,
      r"key 'responses': no valid path in 1 answer\(s\): responses\[0\]: no sequence found"),
-    ({"responses": "text"}, InputError, "key 'responses' must be a list of strings"),
+    ({"responses": "text"}, InputError, "key 'responses' must be a non-empty list of strings"),
+    ({"responses": []}, InputError, "key 'responses' must be a non-empty list of strings$"),
     ({"n": 0, "paths": [PATH]}, InputError, "key 'n' must be an integer >= 1"),
     ({"model": 3, "paths": [PATH]}, InputError, "key 'model' must be a string"),
     ({"attempts": [{"response": 3}]}, InputError, "needs key 'paths'"),
@@ -111,7 +112,7 @@ BAD = [
 @pytest.mark.parametrize("data,error,message", BAD, ids=[
     "not-object", "not-json", "unknown-key", "format", "no-paths", "paths-not-list",
     "state-not-string", "state-syntax", "unknown-predicate", "wrong-start", "no-valid-response",
-    "responses-not-list", "bad-n", "bad-model", "attempt-not-text"])
+    "responses-not-list", "responses-empty", "bad-n", "bad-model", "attempt-not-text"])
 def test_bad_files_name_file_and_key(tmp_path, data, error, message):
     path = _write(tmp_path, data)
     with pytest.raises(error, match=message) as info:
