@@ -40,6 +40,7 @@ def load_trace(path: str) -> list[frozenset[str]]:
         InputError: invalid JSON (with line and column), or not a non-empty list of lists
             of strings (naming the offending letter).
     """
+    import json
     from pathlib import Path
 
     from lgts.errors import InputError
@@ -60,8 +61,9 @@ def load_trace(path: str) -> list[frozenset[str]]:
     trace = []
     for i, item in enumerate(data):
         if not isinstance(item, list) or not all(isinstance(a, str) and a for a in item):
-            raise InputError(f"{path}: letter {i} must be a list of atom names, got "
-                             f"{item!r}")
+            shown = json.dumps(item)  # as the file spells it: null, not None
+            raise InputError(f"{path}: letter {i} must be a list of atom names (non-empty "
+                             f"strings), got {shown if len(shown) <= 80 else shown[:77] + '...'}")
         trace.append(frozenset(item))
     return trace
 

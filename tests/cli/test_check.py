@@ -74,10 +74,13 @@ def test_mona_backend(spec, tmp_path, capsys):
         ("[]", "traces are non-empty"),
         ('[["a"],', "trace.json:1:8: invalid JSON"),
         ('{"trace": []}', "a trace is a JSON list of letters"),
-        ('[["a"], "b"]', "letter 1 must be a list of atom names, got 'b'"),
-        ("[[1]]", "letter 0 must be a list of atom names, got [1]"),
+        ('[["a"], "b"]', 'letter 1 must be a list of atom names (non-empty strings), got "b"'),
+        ("[[1]]", "letter 0 must be a list of atom names (non-empty strings), got [1]"),
+        ('[["a", null]]', 'letter 0 must be a list of atom names (non-empty strings), got '
+                          '["a", null]'),
+        ('[[""]]', 'got [""]'),
     ],
-    ids=["empty", "json", "object", "string-letter", "number-atom"],
+    ids=["empty", "json", "object", "string-letter", "number-atom", "null-atom", "empty-atom"],
 )
 def test_bad_trace_exits_2(spec, tmp_path, capsys, data, message):
     trace = _trace(tmp_path, data)
