@@ -72,6 +72,8 @@ def _run(args: argparse.Namespace) -> int:
     _check_envs(sweep)
     jobs = sweep.jobs()
     out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out}: not a folder (--out names the sweep's folder)")
     if args.dry_run:
         print(_dry_run(sweep, jobs, out))
         return 0

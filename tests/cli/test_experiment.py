@@ -88,6 +88,15 @@ def test_bad_environment_names_the_file_and_setting(tmp_path, capsys, old, new, 
     assert message in err
 
 
+def test_an_output_that_is_a_file(tmp_path, capsys):
+    target = tmp_path / "results.txt"
+    target.write_text("mine")
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--out", target,
+                         "--dry-run")
+    assert status == 2 and f"{target}: not a folder (--out names the sweep's folder)" in err
+    assert target.read_text() == "mine"
+
+
 def test_bad_environment_and_changed_settings(tmp_path, capsys):
     path = write_sweep(tmp_path)
     text = path.read_text()
