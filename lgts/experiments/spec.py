@@ -156,7 +156,11 @@ class Sweep:
                                      f"graph, which approach {approach!r} reads")
                 for source in sources:
                     if source.path not in loaded:
-                        graph = load_graph(source.path, setting.domain).graph
+                        try:
+                            graph = load_graph(source.path, setting.domain).graph
+                        except InputError as err:  # say which setting of which file
+                            raise InputError(f"{self.file}: setting {setting.name!r}: {err}"
+                                             ) from None
                         loaded[source.path] = graph.to_json()
                     for seed in self.seeds:
                         values = self.run_settings(approach)

@@ -123,6 +123,15 @@ def test_bad_values_of_the_file(tmp_path, old, new, message):
         load_sweep(path)
 
 
+def test_a_graph_that_does_not_load_names_the_sweep_and_setting(tmp_path):
+    path = write_sweep(tmp_path)
+    path.write_text(path.read_text().replace('llm = ["llm.json"]',
+                                             'llm = ["llm.json"]\ndomain = "doorkee"'))
+    with pytest.raises(InputError, match=re.escape(
+            f"{path}: setting 'doorkey7': unknown domain 'doorkee'; did you mean 'doorkey'?")):
+        load_sweep(path).jobs()
+
+
 def test_an_approach_needs_its_graph(tmp_path):
     path = write_sweep(tmp_path)
     path.write_text(path.read_text().replace('llm = ["llm.json"]', ""))
