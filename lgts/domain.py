@@ -305,7 +305,13 @@ class _DomainReader:
         valid = draft.atom_names()
         start = self._state("start", valid)
         goal = self._state("goal", valid)
+        if goal == start:
+            raise self.fail("goal", f"is the start {to_string(start)}: no path leads anywhere")
         avoid = self._formula("avoid", valid) if "avoid" in data else F.FALSE
+        for key, state in (("start", start), ("goal", goal)):
+            if avoid == state:
+                raise self.fail("avoid", f"is the {key} {to_string(state)}: every path would "
+                                "have to avoid it")
         return Domain(
             name=name, sentence=sentence, entities=entities, predicates=predicates,
             start=start, goal=goal, avoid=avoid, n=n, synonyms=synonyms,

@@ -206,6 +206,12 @@ BAD = [
     (GOOD + 'n = 3\n', InputError, "invalid TOML"),
     (GOOD.replace('goal = "Holding(Key)"', 'goal = "Holding(Key)"\navoid = "At(Lava)"'),
      UnknownNameError, r"key 'avoid': unknown atom 'At\(Lava\)'"),
+    (GOOD.replace('goal = "Holding(Key)"', 'goal = "At(Room)"'), InputError,
+     r"domain.toml:5: key 'goal': is the start At\(Room\): no path leads anywhere"),
+    (GOOD.replace('goal = "Holding(Key)"', 'goal = "Holding(Key)"\navoid = "Holding(Key)"'),
+     InputError, r"key 'avoid': is the goal Holding\(Key\): every path would have to avoid"),
+    (GOOD.replace('goal = "Holding(Key)"', 'goal = "Holding(Key)"\navoid = "At(Room)"'),
+     InputError, r"key 'avoid': is the start At\(Room\)"),
 ]
 
 
@@ -215,7 +221,7 @@ BAD = [
     "entity-and-predicate",
     "types-unknown-predicate", "types-unknown-entity", "entity-types-unknown",
     "synonym-unknown-word", "synonym-clash", "types-not-table", "toml-syntax",
-    "avoid-unknown-atom"])
+    "avoid-unknown-atom", "goal-is-start", "avoid-is-goal", "avoid-is-start"])
 def test_bad_domain_files_say_where(tmp_path, text, error, message):
     path = _write(tmp_path, text)
     with pytest.raises(error, match=message) as info:
