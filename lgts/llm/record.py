@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from lgts.domain import Domain, list_domains, load_domain
+from lgts.domain import MAX_PATHS, Domain, list_domains, load_domain
 from lgts.errors import InputError, SpecSyntaxError, UnknownNameError
 from lgts.io import read_json, write_json
 from lgts.llm.answer import read_state
@@ -208,7 +208,7 @@ def load_llm_json(
             raise InputError(f"{path}: key {key!r} must be an object, got {data[key]!r}")
     n = data.get("n")
     if n is not None:
-        n = check_int(f"{path}: key 'n'", n, low=1)
+        n = check_int(f"{path}: key 'n'", n, low=1, high=MAX_PATHS)
     attempts = data.get("attempts", [])
     if not isinstance(attempts, list) or not all(isinstance(a, dict) for a in attempts):
         raise InputError(f"{path}: key 'attempts' must be a list of objects")

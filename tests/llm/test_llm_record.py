@@ -103,7 +103,9 @@ BAD = [
      r"key 'responses': no valid path in 1 answer\(s\): responses\[0\]: no sequence found"),
     ({"responses": "text"}, InputError, "key 'responses' must be a non-empty list of strings"),
     ({"responses": []}, InputError, "key 'responses' must be a non-empty list of strings$"),
-    ({"n": 0, "paths": [PATH]}, InputError, "key 'n' must be an integer >= 1"),
+    ({"n": 0, "paths": [PATH]}, InputError, r"key 'n' must be an integer in \[1, 1000\]"),
+    ({"n": 10**30, "paths": [PATH]}, InputError,
+     r"key 'n' must be an integer in \[1, 1000\], got an integer of 31 digits"),
     ({"model": 3, "paths": [PATH]}, InputError, "key 'model' must be a string"),
     ({"attempts": [{"response": 3}]}, InputError, "needs key 'paths'"),
 ]
@@ -112,7 +114,7 @@ BAD = [
 @pytest.mark.parametrize("data,error,message", BAD, ids=[
     "not-object", "not-json", "unknown-key", "format", "no-paths", "paths-not-list",
     "state-not-string", "state-syntax", "unknown-predicate", "wrong-start", "no-valid-response",
-    "responses-not-list", "responses-empty", "bad-n", "bad-model", "attempt-not-text"])
+    "responses-not-list", "responses-empty", "bad-n", "huge-n", "bad-model", "attempt-not-text"])
 def test_bad_files_name_file_and_key(tmp_path, data, error, message):
     path = _write(tmp_path, data)
     with pytest.raises(error, match=message) as info:
