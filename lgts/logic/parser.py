@@ -34,6 +34,7 @@ from lark.exceptions import (
 from lark.visitors import Transformer_NonRecursive
 
 from lgts.errors import BackendTimeout, SpecSyntaxError, UnknownNameError
+from lgts.io import MAX_JSON_BYTES, read_text
 from lgts.logic import formula as F
 from lgts.resources import grammar_path
 
@@ -326,16 +327,20 @@ def parse_file(
 ) -> F.Formula:
     """Parse the ``.ltlf`` file at ``path`` (one formula, free layout, ``#`` comments).
 
-    ``deadline`` is as for :func:`parse`.
+    ``deadline`` is as for :func:`parse`. A file of more than
+    :data:`lgts.io.MAX_JSON_BYTES` (``/dev/zero``, say) is refused before it is read whole.
     """
     path = Path(path)
-    return parse(path.read_text(encoding="utf-8"), dialect, file=str(path), deadline=deadline)
+    if path.is_dir():  # as open() says it (read_text would make it a read error)
+        raise IsADirectoryError(21, "Is a directory", str(path))
+    return parse(read_text(path, limit=MAX_JSON_BYTES), dialect, file=str(path),
+                 deadline=deadline)
 
 
 def file_dialect(path: str | os.PathLike[str]) -> str:
     """Return the dialect a ``.ltlf`` file declares (``"default"`` when it declares none)."""
     path = Path(path)
-    declared, _ = split_dialect(path.read_text(encoding="utf-8"), str(path))
+    declared, _ = split_dialect(read_text(path, limit=MAX_JSON_BYTES), str(path))
     return declared or "default"
 
 

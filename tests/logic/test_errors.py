@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
-from lgts.errors import LgtsError, SpecSyntaxError, UnknownNameError
+from lgts.errors import InputError, LgtsError, SpecSyntaxError, UnknownNameError
 from lgts.logic import parse, parse_file
 
 
@@ -83,3 +85,14 @@ def test_empty_quoted_atom_is_a_located_syntax_error():
     err = info.value
     assert (err.line, err.column) == (2, 3)
     assert "empty quoted atom" in str(err) and str(err).startswith("spec.ltlf:2:3:")
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_an_endless_file_is_refused_at_the_size_limit(monkeypatch):
+    import lgts.logic.parser
+
+    monkeypatch.setattr(lgts.logic.parser, "MAX_JSON_BYTES", 1000)
+    with pytest.raises(InputError, match="^/dev/zero: larger than the limit of 1,000 bytes$"):
+        parse_file("/dev/zero")
+    with pytest.raises(InputError, match="larger than the limit"):
+        lgts.logic.parser.file_dialect("/dev/zero")
