@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
@@ -17,8 +18,8 @@ if TYPE_CHECKING:
     from lgts.logic import Formula
 
 __all__ = ["DEEP", "add_run_options", "add_teacher_options", "continue_hint", "float_option",
-           "int_option", "nesting_guard", "refuse_on_resume", "seed_option", "timeout_option",
-           "write_output"]
+           "int_option", "nesting_guard", "refuse_on_resume", "refuse_overwriting", "seed_option",
+           "timeout_option", "write_output"]
 
 
 #: A formula at least this deep, or with at least this many atoms, may exhaust Python's
@@ -52,6 +53,37 @@ def warn_graph(graph: SubgoalGraph, *, notes: bool = False, file: TextIO | None 
             if problem.startswith("successors "):
                 print(f"note: {problem}", file=out)
     return len(empty)
+
+
+def refuse_overwriting(outputs: Mapping[str, str | None],
+                       inputs: Iterable[str | os.PathLike[str] | None]) -> None:
+    """Refuse an output path that is one of the command's input files.
+
+    Writing it would replace the input (``lgts dfa spec.ltlf -o spec.ltlf``) before anything
+    could read it again.
+
+    Args:
+        outputs: flag -> the path given (None or ``-``: standard output).
+        inputs: the files the command reads (None: not given).
+
+    Raises:
+        OutputError: an output and an input are the same file; names both.
+    """
+    from lgts.errors import OutputError
+
+    for flag, out in outputs.items():
+        if out is None or out == "-":
+            continue
+        for source in inputs:
+            if source is None or not os.path.isfile(source):  # /dev/stdout is no input
+                continue
+            try:
+                same = os.path.samefile(out, source)
+            except OSError:  # the output does not exist yet
+                continue
+            if same:
+                raise OutputError(f"{out}: {flag} names the input {os.fspath(source)}, which "
+                                  "writing would replace; choose another file")
 
 
 def add_teacher_options(p: argparse._ActionsContainer, *, default: str | None,

@@ -120,11 +120,12 @@ def translate(
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.automata.formats import FORMATS, render
-    from lgts.cli._common import nesting_guard, write_output
+    from lgts.cli._common import nesting_guard, refuse_overwriting, write_output
     from lgts.errors import UnknownNameError
 
     if args.format not in FORMATS:
         raise UnknownNameError("format", args.format, FORMATS)
+    refuse_overwriting({"-o": args.output}, [args.spec])
     formula = load_spec(args.spec, args.timeout)
     dfa = translate(formula, args, args.spec)
     with nesting_guard(args.spec, formula, step=f"print its DFA as {args.format}"):

@@ -43,8 +43,9 @@ def register(sub: Any) -> None:
 def _run(args: argparse.Namespace) -> int:
     import json
 
-    from lgts.cli._common import warn_graph, write_output
+    from lgts.cli._common import refuse_overwriting, warn_graph, write_output
 
+    refuse_overwriting({"-o": args.output}, [args.input])
     fmt = args.format
     if fmt is None:
         suffix = Path(args.output).suffix.lower() if args.output not in (None, "-") else ""

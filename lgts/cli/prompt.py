@@ -27,10 +27,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from lgts.cli._common import write_output
-    from lgts.domain import load_domain
+    from lgts.cli._common import refuse_overwriting, write_output
+    from lgts.domain import load_domain, resolve_domain_file
     from lgts.llm.prompt import build_prompt
 
     domain = load_domain(args.domain)
+    refuse_overwriting({"-o": args.output}, [resolve_domain_file(args.domain)])
     write_output(build_prompt(domain, args.n), args.output)
     return 0

@@ -54,13 +54,14 @@ def _run(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from lgts.cli._common import write_output
+    from lgts.cli._common import refuse_overwriting, write_output
     from lgts.cli.train import parse_pairs
     from lgts.curriculum import Teacher, TeacherConfig, curve_rows, load_student, result_dict
     from lgts.curriculum.strategies import make_strategy
     from lgts.errors import InputError
     from lgts.io import write_json
 
+    refuse_overwriting({"-o": args.output, "--curves": args.curves}, [args.graph, args.student])
     graph, approach = load_graph(args.graph, args.domain)
     settings = parse_pairs(args.teacher_set, "--teacher-set")
     for key in ("budget", "interactions_per_step"):

@@ -114,6 +114,28 @@ def test_dash_o_directory_is_named(capsys, tmp_path, argv):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("argv,victim", [
+    (("dfa", "{d}/oracle.ltlf", "-o", "{d}/oracle.ltlf"), "oracle.ltlf"),
+    (("graph", "{d}/llm.json", "--format", "json", "-o", "{d}/llm.json"), "llm.json"),
+    (("prompt", "{d}", "-o", "{d}/domain.toml"), "domain.toml"),
+    (("simulate", "{d}/llm.json", "--student", "{d}/student.toml", "-o", "{d}/student.toml"),
+     "student.toml"),
+    (("simulate", "{d}/llm.json", "--student", "{d}/student.toml", "--curves", "{d}/link.json"),
+     "llm.json"),
+], ids=["dfa", "graph", "prompt", "simulate", "simulate-curves-link"])
+def test_dash_o_naming_an_input_is_refused(capsys, tmp_path, argv, victim):
+    import shutil
+
+    for name in ("oracle.ltlf", "llm.json", "domain.toml", "student.toml"):
+        shutil.copy(SPECS / "doorkey" / name, tmp_path / name)
+    (tmp_path / "link.json").symlink_to(tmp_path / "llm.json")  # the same file, another name
+    before = (tmp_path / victim).read_bytes()
+    status, _, err = lgts(capsys, *[a.format(d=tmp_path) for a in argv])
+    assert status == 2 and "which writing would replace; choose another file" in err, err
+    assert f"names the input {tmp_path / victim}" in err and len(err.splitlines()) == 1
+    assert (tmp_path / victim).read_bytes() == before
+
+
 def test_dash_o_symlink_writes_its_target(capsys, tmp_path):
     target = tmp_path / "real.txt"
     link = tmp_path / "link.txt"
