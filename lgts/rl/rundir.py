@@ -281,6 +281,9 @@ def _curve_row(row: dict[str, Any], where: str) -> None:
             row[key] = int(row[key])
         for key in ("success_rate", "average_return", "q"):
             row[key] = float(row[key])
+        check_float("success_rate", row["success_rate"], low=0, high=1)  # not NaN or inf
+        for key in ("average_return", "q"):
+            check_float(key, row[key])
         if row["src"] is None or row["dst"] is None:
             raise InputError("too few columns")
 

@@ -266,7 +266,12 @@ def test_run_settings_hand_edited_to_bad_values_are_named(run_dir):
     ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
      "1,2,e\n", r"curves.csv:2: damaged"),
     ("\x00\xff", "not a UTF-8 text file"),
-], ids=["columns", "number", "short-row", "binary"])
+    ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
+     "1,2,e,a,b,1,nan,0.5,0.1\n", r"curves.csv:2: success_rate must be a finite number in "
+                                  r"\[0, 1\], got nan"),
+    ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
+     "1,2,e,a,b,1,0.5,0.5,inf\n", r"curves.csv:2: q must be a finite number, got inf"),
+], ids=["columns", "number", "short-row", "binary", "nan-rate", "inf-q"])
 def test_damaged_curves_are_named(run_dir, text, message):
     path = run_dir / "curves.csv"
     if text.startswith("\x00"):
