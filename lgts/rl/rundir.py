@@ -22,9 +22,16 @@ from lgts.envs.edge_task import DEFAULT_HORIZON
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import Edge, SubgoalGraph
 from lgts.io import MAX_JSON_BYTES, read_json, read_text
-from lgts.names import SHAPING_NAMES, TSCL_TASK_SETS, Shaping, StrategyName, TsclTaskSet
+from lgts.names import (
+    SHAPING_NAMES,
+    STRATEGY_NAMES,
+    TSCL_TASK_SETS,
+    Shaping,
+    StrategyName,
+    TsclTaskSet,
+)
 from lgts.rl.evaluate import DEFAULT_EPISODES
-from lgts.rl.integrity import reading
+from lgts.rl.integrity import DamagedRunFile, reading
 from lgts.rl.names import (  # noqa: F401  (re-exported: the approach names live there)
     APPROACHES,
     LLM_GRAPH_APPROACHES,
@@ -135,6 +142,8 @@ class RunConfig:
             raise UnknownNameError("approach", str(self.approach), APPROACHES)
         if self.teacher is None:
             object.__setattr__(self, "teacher", default_teacher(self.approach))
+        if self.teacher not in STRATEGY_NAMES:
+            raise UnknownNameError("teacher strategy", str(self.teacher), STRATEGY_NAMES)
         if self.full_horizon is not None:
             check_int("full_horizon", self.full_horizon, low=1)
         if self.shaping not in SHAPING_NAMES:
@@ -221,8 +230,27 @@ def read_run(directory: str | os.PathLike[str]) -> tuple[RunConfig, SubgoalGraph
         if not isinstance(data.get("config"), dict):
             raise InputError("'config' must be a table of run settings")
         config = RunConfig.from_dict(data["config"])
-        graph = SubgoalGraph.from_json(data["graph"], file=str(path))
+        graph = SubgoalGraph.from_json(data["graph"], file="key 'graph'")  # reading names path
     return config, graph
+
+
+def refuse_lost_checkpoint(directory: str | os.PathLike[str]) -> None:
+    """Refuse to start a run over when its checkpoint is gone but its progress is not.
+
+    A run without ``checkpoint/state.json`` was killed before its first checkpoint and
+    starts over on resume; ``curves.csv`` (written after each ``state.json``) or
+    ``result.json`` show that it had one, which starting over would replace.
+
+    Raises:
+        DamagedRunFile: ``state.json`` is missing and one of those files is there.
+    """
+    directory = Path(directory)
+    state = directory / CHECKPOINT_DIR / STATE_FILE
+    left = [name for name in (CURVES_FILE, RESULT_FILE) if (directory / name).is_file()]
+    if not state.is_file() and left:
+        raise DamagedRunFile(f"{state}: missing, but the run has made progress ("
+                             f"{' and '.join(left)}), which starting over would replace: "
+                             "restore the checkpoint, or train a new run in another directory")
 
 
 def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:
@@ -253,6 +281,9 @@ def _curve_row(row: dict[str, Any], where: str) -> None:
             row[key] = int(row[key])
         for key in ("success_rate", "average_return", "q"):
             row[key] = float(row[key])
+        check_float("success_rate", row["success_rate"], low=0, high=1)  # not NaN or inf
+        for key in ("average_return", "q"):
+            check_float(key, row[key])
         if row["src"] is None or row["dst"] is None:
             raise InputError("too few columns")
 

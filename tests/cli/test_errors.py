@@ -75,7 +75,9 @@ def _parser_with(module, func):
     (RecursionError("maximum recursion depth exceeded"), "nested too deeply"),
     (MemoryError(), "out of memory"),
     (BrokenPipeError(32, "Broken pipe"), "standard output: the reader closed the pipe"),
-], ids=["oserror", "unicode", "recursion", "memory", "pipe"])
+    (FileExistsError(17, "File exists", "run/checkpoint"),
+     "run/checkpoint: exists and is not a folder"),
+], ids=["oserror", "unicode", "recursion", "memory", "pipe", "file-exists"])
 def test_standard_errors_are_described(error, message):
     assert message in cli.describe_error(error)
 
@@ -110,6 +112,28 @@ def test_dash_o_directory_is_named(capsys, tmp_path, argv):
     status, _, err = lgts(capsys, *argv)
     assert status == 2 and f"{tmp_path}: is a directory" in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv,victim", [
+    (("dfa", "{d}/oracle.ltlf", "-o", "{d}/oracle.ltlf"), "oracle.ltlf"),
+    (("graph", "{d}/llm.json", "--format", "json", "-o", "{d}/llm.json"), "llm.json"),
+    (("prompt", "{d}", "-o", "{d}/domain.toml"), "domain.toml"),
+    (("simulate", "{d}/llm.json", "--student", "{d}/student.toml", "-o", "{d}/student.toml"),
+     "student.toml"),
+    (("simulate", "{d}/llm.json", "--student", "{d}/student.toml", "--curves", "{d}/link.json"),
+     "llm.json"),
+], ids=["dfa", "graph", "prompt", "simulate", "simulate-curves-link"])
+def test_dash_o_naming_an_input_is_refused(capsys, tmp_path, argv, victim):
+    import shutil
+
+    for name in ("oracle.ltlf", "llm.json", "domain.toml", "student.toml"):
+        shutil.copy(SPECS / "doorkey" / name, tmp_path / name)
+    (tmp_path / "link.json").symlink_to(tmp_path / "llm.json")  # the same file, another name
+    before = (tmp_path / victim).read_bytes()
+    status, _, err = lgts(capsys, *[a.format(d=tmp_path) for a in argv])
+    assert status == 2 and "which writing would replace; choose another file" in err, err
+    assert f"names the input {tmp_path / victim}" in err and len(err.splitlines()) == 1
+    assert (tmp_path / victim).read_bytes() == before
 
 
 def test_dash_o_symlink_writes_its_target(capsys, tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import tempfile
@@ -9,7 +10,7 @@ import tempfile
 import pytest
 
 from lgts.errors import InputError, UnknownNameError
-from lgts.rl.integrity import LOCK_FILE, DamagedRunFile, acquire, release
+from lgts.rl.integrity import LOCK_FILE, DamagedRunFile, acquire, reading, release
 from lgts.rl.run import TrainingRun
 from lgts.rl.rundir import RunConfig, read_curves, read_run
 
@@ -178,6 +179,20 @@ def test_damaged_files_without_digests_are_named_too(run_dir, key, damage, messa
         TrainingRun.open(run_dir)
 
 
+@pytest.mark.parametrize("approach", ["lgts", "lfs"])
+def test_a_lost_checkpoint_does_not_start_the_run_over(run_dir, approach):
+    state = run_dir / "checkpoint" / "state.json"
+    state.unlink()
+    _edit_json(run_dir / "run.json", lambda d: d["config"].update(approach=approach))
+    curves = (run_dir / "curves.csv").read_bytes()
+    from lgts.rl.approaches import open_run
+
+    with pytest.raises(DamagedRunFile, match=rf"^{state}: missing, but the run has made "
+                                             r"progress \(curves.csv\)"):
+        open_run(run_dir)
+    assert (run_dir / "curves.csv").read_bytes() == curves
+
+
 def test_a_missing_model_is_named_once(run_dir):
     path = _edge_file(run_dir, "model")
     path.unlink()
@@ -204,6 +219,39 @@ def test_hand_edited_run_files_are_named(run_dir, name, text, message):
         TrainingRun.open(run_dir)
 
 
+def test_an_environment_that_is_no_id_is_named(run_dir):
+    path = run_dir / "run.json"
+    _edit_json(path, lambda d: d["config"].update(env=5))
+    with pytest.raises(InputError, match=rf"^{path}: env must be an environment id, got 5$"):
+        read_run(run_dir)
+
+
+def test_a_malformed_graph_of_run_json_is_named_once(run_dir):
+    path = run_dir / "run.json"
+    _edit_json(path, lambda d: d.update(graph={"nodes": 5}))
+    with pytest.raises(InputError, match=rf"^{path}: key 'graph': not a sub-goal graph: "
+                                         "a value of the wrong type") as info:
+        read_run(run_dir)
+    assert str(info.value).count(str(path)) == 1
+
+
+def test_a_loader_message_loses_its_object_reprs(tmp_path):
+    path = tmp_path / "00-a--b.zip"
+    with pytest.raises(DamagedRunFile) as info, reading(path, "policy"):
+        raise ValueError(f"Error: the file {io.BytesIO()} wasn't a zip-file")
+    assert str(info.value) == (f"{path}: damaged or hand-edited policy (ValueError: Error: "
+                               "the file wasn't a zip-file)")
+
+
+def test_a_file_in_place_of_the_run_directory_is_named(llm_json, tmp_path):
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    with pytest.raises(InputError, match=rf"^{target}: not a directory; choose another run "
+                                         "directory$"):
+        TrainingRun.create(target, RunConfig(graph=str(llm_json), **SMALL))
+    assert target.read_text() == "mine"
+
+
 def test_run_settings_hand_edited_to_bad_values_are_named(run_dir):
     path = run_dir / "run.json"
     _edit_json(path, lambda d: d["config"]["ppo_kwargs"].update(n_epochs=0))
@@ -218,7 +266,12 @@ def test_run_settings_hand_edited_to_bad_values_are_named(run_dir):
     ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
      "1,2,e\n", r"curves.csv:2: damaged"),
     ("\x00\xff", "not a UTF-8 text file"),
-], ids=["columns", "number", "short-row", "binary"])
+    ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
+     "1,2,e,a,b,1,nan,0.5,0.1\n", r"curves.csv:2: success_rate must be a finite number in "
+                                  r"\[0, 1\], got nan"),
+    ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
+     "1,2,e,a,b,1,0.5,0.5,inf\n", r"curves.csv:2: q must be a finite number, got inf"),
+], ids=["columns", "number", "short-row", "binary", "nan-rate", "inf-q"])
 def test_damaged_curves_are_named(run_dir, text, message):
     path = run_dir / "curves.csv"
     if text.startswith("\x00"):
