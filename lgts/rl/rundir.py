@@ -248,9 +248,12 @@ def refuse_lost_checkpoint(directory: str | os.PathLike[str]) -> None:
     state = directory / CHECKPOINT_DIR / STATE_FILE
     left = [name for name in (CURVES_FILE, RESULT_FILE) if (directory / name).is_file()]
     if not state.is_file() and left:
+        hint = (f"; it has finished: lgts evaluate {directory} evaluates its policies again"
+                if RESULT_FILE in left else "")
         raise DamagedRunFile(f"{state}: missing, but the run has made progress ("
                              f"{' and '.join(left)}), which starting over would replace: "
-                             "restore the checkpoint, or train a new run in another directory")
+                             "restore the checkpoint, or train a new run in another directory"
+                             + hint)
 
 
 def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:

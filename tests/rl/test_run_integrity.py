@@ -191,6 +191,10 @@ def test_a_lost_checkpoint_does_not_start_the_run_over(run_dir, approach):
                                              r"progress \(curves.csv\)"):
         open_run(run_dir)
     assert (run_dir / "curves.csv").read_bytes() == curves
+    (run_dir / "result.json").write_text("{}")  # a finished run: evaluate it instead
+    with pytest.raises(DamagedRunFile, match=r"\(curves.csv and result.json\).*; it has "
+                                             rf"finished: lgts evaluate {run_dir} evaluates"):
+        open_run(run_dir)
 
 
 def test_a_missing_model_is_named_once(run_dir):
