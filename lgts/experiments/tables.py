@@ -210,10 +210,12 @@ def _tex_escape(text: str) -> str:
     Examples:
         >>> _tex_escape("a_b & {c} ± 1")
         'a\\_b \\& \\{c\\} $\\pm$ 1'
+        >>> _tex_escape("p < 0.001")
+        'p $<$ 0.001'
     """
     table = {"\\": "\\textbackslash{}", "&": "\\&", "%": "\\%", "_": "\\_", "#": "\\#",
              "$": "\\$", "{": "\\{", "}": "\\}", "~": "\\textasciitilde{}",
-             "^": "\\textasciicircum{}", "±": "$\\pm$"}
+             "^": "\\textasciicircum{}", "±": "$\\pm$", "<": "$<$", ">": "$>$"}
     return "".join(table.get(c, c) for c in text)
 
 
