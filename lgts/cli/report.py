@@ -7,7 +7,6 @@ Reads ``sweep.json``, ``run.json``, ``result.json``, ``curves.csv`` and ``stats.
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +57,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.output is None:
         write_output(render(summaries, args.format, title=title), None)
         return 0
-    from lgts.experiments.figures import axis_figure, success_figure
+    from lgts.experiments.figures import AXIS_FILE, axis_figure, success_figure, success_file
 
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
@@ -66,11 +65,11 @@ def _run(args: argparse.Namespace) -> int:
     for summary in summaries:
         if not summary.setting.runs:
             continue
-        name = f"success-{_slug(summary.setting.name)}.png"
+        name = success_file(summary.setting.name)
         success_figure(summary, out / name)
         figures.setdefault(summary.setting.name, []).append(name)
     if collection.axis:
-        path = axis_figure(summaries, collection.axis, out / "axis.png")
+        path = axis_figure(summaries, collection.axis, out / AXIS_FILE)
         if path is not None:
             figures[""] = [path.name]
     text = render(summaries, args.format, figures=figures, title=title)
@@ -80,6 +79,3 @@ def _run(args: argparse.Namespace) -> int:
     print(f"wrote {', '.join(str(out / n) for n in names)}")
     return 0
 
-
-def _slug(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "setting"

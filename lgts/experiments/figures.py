@@ -13,6 +13,7 @@ Matplotlib draws off-screen (``FigureCanvasAgg``); no display is needed.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -22,6 +23,19 @@ from lgts.experiments.aggregate import SettingSummary, success_curve
 
 #: Points of the common interactions grid the runs' step curves are sampled on.
 GRID_POINTS = 200
+#: The file name of the axis figure in a report folder.
+AXIS_FILE = "axis.png"
+
+
+def success_file(setting: str) -> str:
+    """The file name of a setting's success figure in a report folder.
+
+    Examples:
+        >>> success_file("LgTS-DoorKey-v0 size=7")
+        'success-LgTS-DoorKey-v0_size_7.png'
+    """
+    slug = re.sub(r"[^A-Za-z0-9_.-]+", "_", setting).strip("_") or "setting"
+    return f"success-{slug}.png"
 
 
 def success_figure(summary: SettingSummary, output: str | os.PathLike[str], *,

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from lgts.cli.report import _slug
 from lgts.experiments.aggregate import collect, summarise
+from lgts.experiments.figures import AXIS_FILE, success_file
 from lgts.experiments.tables import render
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,9 +41,9 @@ def test_committed_report_is_regenerated_from_the_committed_runs(runs, out):
     for summary in summaries:
         if summary.setting.runs:
             figures.setdefault(summary.setting.name, []).append(
-                f"success-{_slug(summary.setting.name)}.png")
-    if collection.axis and (ROOT / out / "axis.png").is_file():
-        figures[""] = ["axis.png"]
+                success_file(summary.setting.name))
+    if collection.axis and (ROOT / out / AXIS_FILE).is_file():
+        figures[""] = [AXIS_FILE]
     expected = render(summaries, "md", figures=figures, title=f"lgts report {runs}")
     committed = (ROOT / out / "report.md").read_text(encoding="utf-8")
     assert committed == expected, (
