@@ -18,8 +18,8 @@ if TYPE_CHECKING:
     from lgts.logic import Formula
 
 __all__ = ["DEEP", "add_run_options", "add_teacher_options", "continue_hint", "float_option",
-           "int_option", "nesting_guard", "refuse_on_resume", "refuse_overwriting", "seed_option",
-           "timeout_option", "write_output"]
+           "int_option", "nesting_guard", "refuse_on_resume", "refuse_overwriting",
+           "refuse_wrong_suffix", "seed_option", "timeout_option", "write_output"]
 
 
 #: A formula at least this deep, or with at least this many atoms, may exhaust Python's
@@ -84,6 +84,44 @@ def refuse_overwriting(outputs: Mapping[str, str | None],
             if same:
                 raise OutputError(f"{out}: {flag} names the input {os.fspath(source)}, which "
                                   "writing would replace; choose another file")
+
+
+#: Suffixes that name a file format, in the form written in a refusal's suggestion:
+#: an output named with one of them must hold that format.
+FORMAT_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".bmp", ".tif", ".tiff", ".webp", ".svg",
+                   ".pdf", ".eps", ".ps", ".json", ".dot", ".gv", ".hoa", ".csv", ".toml")
+
+
+def refuse_wrong_suffix(output: str | None, writes: str, fits: tuple[str, ...],
+                        flag: str = "-o") -> None:
+    """Refuse an output file whose suffix names a format other than the one written.
+
+    ``lgts render -o map.jpg`` would write PNG bytes under a JPEG name, and
+    ``lgts graph --format dot -o g.png`` DOT text under a PNG name; both are files that
+    other programs refuse or misread. A suffix outside :data:`FORMAT_SUFFIXES` (``.txt``,
+    none) is taken as the user's choice.
+
+    Args:
+        output: the path given (None or ``-``: standard output).
+        writes: the format written, as the message names it (``PNG``, ``DOT``).
+        fits: the suffixes that fit it; the first is the one suggested.
+        flag: the option that named the file.
+
+    Raises:
+        InputError: the suffix names another format; suggests the fitting name.
+    """
+    from pathlib import PurePath
+
+    from lgts.errors import InputError
+
+    if output is None or output == "-":
+        return
+    suffix = PurePath(output).suffix.lower()
+    if suffix in FORMAT_SUFFIXES and suffix not in fits:
+        name = PurePath(output).with_suffix(fits[0]) if fits else None
+        hint = f"; name it {name}" if name is not None else ""
+        raise InputError(f"{output}: {flag} names a {suffix} file, but this writes "
+                         f"{writes}{hint}")
 
 
 def add_teacher_options(p: argparse._ActionsContainer, *, default: str | None,

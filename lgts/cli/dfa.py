@@ -7,6 +7,7 @@ file, checking ``--timeout`` and translating with the chosen backend.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lgts.names import BACKEND_NAMES
@@ -16,6 +17,8 @@ if TYPE_CHECKING:
     from lgts.logic import Formula
 
 FORMAT_NAMES = ("text", "dot", "hoa", "json")
+#: The format an ``-o`` suffix picks when ``--format`` is not given (else ``text``).
+_SUFFIX_FORMAT = {".dot": "dot", ".gv": "dot", ".hoa": "hoa", ".json": "json", ".txt": "text"}
 
 
 def add_backend_options(p: argparse.ArgumentParser) -> None:
@@ -44,8 +47,9 @@ def register(sub: Any) -> None:
     )
     p.add_argument("spec", metavar="SPEC", help="an LTLf spec file (.ltlf)")
     add_backend_options(p)
-    p.add_argument("--format", default="text", metavar="{" + ",".join(FORMAT_NAMES) + "}",
-                   help="output format")
+    p.add_argument("--format", default=None, metavar="{" + ",".join(FORMAT_NAMES) + "}",
+                   help="output format (default: from the -o suffix: .dot/.gv, .hoa, .json; "
+                        "else text)")
     p.add_argument("-o", "--output", metavar="FILE", default=None,
                    help="where to write (default: standard output)")
     p.set_defaults(func=_run)
@@ -120,17 +124,28 @@ def translate(
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.automata.formats import FORMATS, render
-    from lgts.cli._common import nesting_guard, refuse_overwriting, write_output
+    from lgts.cli._common import (
+        nesting_guard,
+        refuse_overwriting,
+        refuse_wrong_suffix,
+        write_output,
+    )
     from lgts.errors import UnknownNameError
 
-    if args.format not in FORMATS:
-        raise UnknownNameError("format", args.format, FORMATS)
+    fmt = args.format
+    if fmt is None:
+        suffix = Path(args.output).suffix.lower() if args.output not in (None, "-") else ""
+        fmt = _SUFFIX_FORMAT.get(suffix, "text")
+    if fmt not in FORMATS:
+        raise UnknownNameError("format", fmt, FORMATS)
     refuse_overwriting({"-o": args.output}, [args.spec])
+    refuse_wrong_suffix(args.output, f"{fmt} (--format {fmt})",
+                        tuple(s for s, name in _SUFFIX_FORMAT.items() if name == fmt) or (".txt",))
     formula = load_spec(args.spec, args.timeout)
     dfa = translate(formula, args, args.spec)
-    with nesting_guard(args.spec, formula, step=f"print its DFA as {args.format}"):
-        text = render(dfa, args.format, name=args.spec)
+    with nesting_guard(args.spec, formula, step=f"print its DFA as {fmt}"):
+        text = render(dfa, fmt, name=args.spec)
     write_output(text, args.output)
     if args.output not in (None, "-"):
-        print(f"wrote {args.output} ({dfa.num_states} states, {args.format})")
+        print(f"wrote {args.output} ({dfa.num_states} states, {fmt})")
     return 0

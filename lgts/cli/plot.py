@@ -26,7 +26,7 @@ def register(sub: Any) -> None:
                    help="the image (.png, .pdf or .svg; default DIR/curves.png)")
     p.add_argument("--metric", choices=_METRICS, default="success_rate",
                    help="what to draw")
-    p.add_argument("--title", default=None, help="the figure title")
+    p.add_argument("--title", default=None, help="the figure title (at most 200 characters)")
     p.set_defaults(func=_run)
 
 

@@ -44,8 +44,10 @@ def _run(args: argparse.Namespace) -> int:
     import gymnasium
 
     import lgts.envs
-    from lgts.cli._common import write_output
+    from lgts.cli._common import refuse_wrong_suffix, write_output
     from lgts.errors import InputError, UnknownNameError
+
+    refuse_wrong_suffix(args.output, "PNG", (".png",))
 
     if args.env_id not in gymnasium.registry:
         import minigrid  # noqa: F401  (registers the MiniGrid-* ids)

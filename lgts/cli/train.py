@@ -206,15 +206,9 @@ def check_approach(args: argparse.Namespace, approach: str, kind: str) -> None:
     ``kind`` is what the graph file gives: ``lgts`` (an llm.json) or ``agts`` (a spec).
     """
     from lgts.errors import InputError
-    from lgts.rl.names import LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
+    from lgts.rl.rundir import check_graph_kind
 
-    if approach in ("tscl", "agrs") and kind not in SPEC_GRAPH_APPROACHES:
-        raise InputError(f"--approach {approach} reads the oracle graph of an LTLf spec; "
-                         f"{args.graph} is an LLM proposal (use --approach lgrs for shaping "
-                         "from it, or pass the domain's oracle.ltlf)")
-    if approach == "lgrs" and kind not in LLM_GRAPH_APPROACHES:
-        raise InputError(f"--approach lgrs reads an LLM's graph (an llm.json); {args.graph} is "
-                         "an LTLf spec (use --approach agrs for shaping from its oracle graph)")
+    check_graph_kind(approach, kind, args.graph)
     for flag, (name, approaches) in _APPROACH_FLAGS.items():
         if getattr(args, name) is not None and approach not in approaches:
             raise InputError(f"{flag} applies to --approach {', '.join(approaches)}, "

@@ -23,6 +23,9 @@ if TYPE_CHECKING:
 METRICS = {"success_rate": "success rate", "average_return": "average return", "q": "teacher Q"}
 #: The image formats (file suffixes) :func:`plot_curves` writes.
 IMAGE_FORMATS = ("png", "pdf", "svg")
+#: The longest title :func:`plot_curves` draws: a longer one runs off the figure, and
+#: laying out 100,000 characters took matplotlib 18 s.
+MAX_TITLE = 200
 
 
 def plot_curves(
@@ -48,7 +51,8 @@ def plot_curves(
         The path written.
 
     Raises:
-        InputError: unknown metric, or no curves in the directory.
+        InputError: unknown metric, a title over :data:`MAX_TITLE` characters, or no
+            curves in the directory.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -59,6 +63,9 @@ def plot_curves(
 
     if metric not in METRICS:
         raise UnknownNameError("metric", metric, METRICS)
+    if title is not None and len(title) > MAX_TITLE:
+        raise InputError(f"the title has {len(title):,} characters; a figure title has at "
+                         f"most {MAX_TITLE}")
     suffix = Path(output).suffix.lstrip(".").lower() or "png"
     if suffix not in IMAGE_FORMATS:
         raise UnknownNameError("image format", suffix, IMAGE_FORMATS,

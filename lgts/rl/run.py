@@ -67,6 +67,7 @@ from lgts.rl.rundir import (
     STATE_FILE,
     STATS_FILE,
     RunConfig,
+    check_graph_kind,
     env_factory,
     load_graph,
     policy_file,
@@ -113,7 +114,8 @@ def prepare_new_run(directory: str | os.PathLike[str], config: RunConfig,
         raise InputError(f"{directory}: the run directory is not empty; continue the run "
                          "in it with --resume, or choose another directory")
     if graph is None:
-        graph, _ = load_graph(config.graph, config.domain)
+        graph, kind = load_graph(config.graph, config.domain)
+        check_graph_kind(config.approach, kind, config.graph)
     configure_torch(config.threads)
     return directory, graph
 

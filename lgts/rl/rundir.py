@@ -202,6 +202,44 @@ def load_graph(path: str | os.PathLike[str], domain: str | None = None) -> tuple
     return loaded.graph, loaded.approach
 
 
+#: What each approach that reads one kind of graph file is told to use instead.
+_OTHER_KIND = {
+    "agts": "use --approach lgts for the teacher over an LLM's graph, or pass the domain's "
+            "oracle.ltlf",
+    "tscl": "use --approach lgrs for shaping from it, or pass the domain's oracle.ltlf",
+    "agrs": "use --approach lgrs for shaping from it, or pass the domain's oracle.ltlf",
+    "lgts": "use --approach agts for the teacher over its oracle graph",
+    "lgrs": "use --approach agrs for shaping from its oracle graph",
+}
+
+
+def check_graph_kind(approach: str, kind: str, path: str | os.PathLike[str]) -> None:
+    """Refuse a graph file of the wrong kind for ``approach``.
+
+    ``kind`` is what :func:`load_graph` says the file is: ``lgts`` (an llm.json) or
+    ``agts`` (an LTLf spec). AgTS, TSCL and AgRS read an oracle spec, LgTS and LgRS an
+    LLM's graph; LFS reads either (only to label the goal). A run of ``agts`` on an
+    llm.json would be LgTS under another name, and every report would count it as AgTS.
+
+    Raises:
+        InputError: the file is of the other kind.
+
+    Examples:
+        >>> check_graph_kind("agts", "agts", "oracle.ltlf")
+        >>> check_graph_kind("lgts", "agts", "oracle.ltlf")
+        Traceback (most recent call last):
+        ...
+        lgts.errors.InputError: --approach lgts reads an LLM's graph (an llm.json); \
+oracle.ltlf is an LTLf spec (use --approach agts for the teacher over its oracle graph)
+    """
+    if approach in SPEC_GRAPH_APPROACHES and kind != "agts":
+        raise InputError(f"--approach {approach} reads the oracle graph of an LTLf spec; "
+                         f"{path} is an LLM proposal ({_OTHER_KIND[approach]})")
+    if approach in LLM_GRAPH_APPROACHES and kind != "lgts":
+        raise InputError(f"--approach {approach} reads an LLM's graph (an llm.json); {path} "
+                         f"is an LTLf spec ({_OTHER_KIND[approach]})")
+
+
 def policy_file(index: int, edge: Edge) -> str:
     """The file name of an edge's final policy in ``policies/``.
 

@@ -50,6 +50,31 @@ def test_json_to_file_round_trips(spec, tmp_path, capsys):
     assert equivalent(dfa, to_dfa(parse("G !lava & F goal"))) == (True, None)
 
 
+@pytest.mark.parametrize(("name", "fmt"), [("dfa.dot", "dot"), ("dfa.gv", "dot"),
+                                           ("dfa.hoa", "hoa"), ("dfa.json", "json"),
+                                           ("dfa.txt", "text"), ("dfa", "text")])
+def test_the_format_follows_the_output_suffix(spec, tmp_path, capsys, name, fmt):
+    target = tmp_path / name
+    assert main(["dfa", str(spec), "-o", str(target)]) == 0
+    assert capsys.readouterr().out == f"wrote {target} (3 states, {fmt})\n"
+    assert main(["dfa", str(spec), "--format", fmt]) == 0
+    assert target.read_text() == capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["-o", "dfa.png"], "dfa.png: -o names a .png file, but this writes text (--format text); "
+                        "name it "),
+    (["--format", "hoa", "-o", "dfa.dot"], "dfa.dot: -o names a .dot file, but this writes "
+                                           "hoa (--format hoa); name it "),
+], ids=["picture", "other-format"])
+def test_an_output_named_for_another_format_exits_2(spec, tmp_path, capsys, args, message):
+    argv = [a if not a.startswith("dfa.") else str(tmp_path / a) for a in args]
+    assert main(["dfa", str(spec), *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not (tmp_path / args[-1]).exists()
+
+
 @pytest.mark.mona
 @needs_mona
 def test_mona_backend_prints_the_same_automaton(spec, capsys):

@@ -73,6 +73,26 @@ def test_format_follows_the_output_suffix(doorkey, tmp_path, capsys, name):
         assert data.startswith(b"digraph")
 
 
+@pytest.mark.parametrize(("args", "message"), [
+    (["-o", "g.jpg"], "g.jpg: -o names a .jpg file, but this writes DOT; name it "),
+    (["--format", "png", "-o", "g.dot"], "g.dot: -o names a .dot file, but this writes PNG"),
+    (["--format", "dot", "-o", "g.json"], "g.json: -o names a .json file, but this writes DOT"),
+    (["--format", "json", "-o", "g.png"], "g.png: -o names a .png file, but this writes JSON; "
+                                          "name it "),
+], ids=["jpg", "png-as-dot", "dot-as-json", "json-as-png"])
+def test_an_output_named_for_another_format_exits_2(doorkey, tmp_path, capsys, args, message):
+    argv = [a if not a.startswith("g.") else str(tmp_path / a) for a in args]
+    assert main(["graph", str(doorkey / "llm.json"), *argv]) == 2
+    assert message in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+
+def test_dot_to_a_file_of_any_other_name(doorkey, tmp_path, capsys):
+    target = tmp_path / "g.txt"
+    assert main(["graph", str(doorkey / "llm.json"), "-o", str(target)]) == 0
+    assert target.read_text().startswith('digraph "subgoals" {')
+
+
 def test_bad_inputs_exit_2(doorkey, tmp_path, capsys):
     assert main(["graph", str(tmp_path / "missing.json")]) == 2
     assert "missing.json: no such file" in capsys.readouterr().err

@@ -79,3 +79,12 @@ def test_plot_errors_exit_2(tmp_path, run_dir, capsys):
     # argparse rejects the choice; main returns its status
     assert lgts_cli.main(["plot", str(run_dir), "--metric", "loss"]) == 2
     assert "invalid choice: 'loss'" in capsys.readouterr().err
+
+
+def test_a_title_too_long_to_draw_exits_2(run_dir, tmp_path, capsys):
+    out = tmp_path / "c.png"
+    assert plot(run_dir, "-o", out, "--title", "x" * 201) == 2
+    assert "the title has 201 characters; a figure title has at most 200" in \
+        capsys.readouterr().err
+    assert not out.exists()
+    assert plot(run_dir, "-o", out, "--title", "x" * 200) == 0

@@ -51,6 +51,20 @@ def test_unknown_env_id_names_the_nearest(tmp_path):
     assert not (tmp_path / "x.png").exists()
 
 
+@pytest.mark.parametrize("name", ["map.jpg", "map.svg", "map.pdf"])
+def test_an_output_named_for_another_format_is_refused(tmp_path, name):
+    with pytest.raises(InputError, match=rf"names a \.{name[4:]} file, but this writes PNG; "
+                                         rf"name it .*map\.png"):
+        run("LgTS-DoorKey-v0", "-o", str(tmp_path / name))
+    assert not (tmp_path / name).exists()
+
+
+def test_an_output_with_an_upper_case_or_unknown_suffix_is_written(tmp_path):
+    for name in ("MAP.PNG", "map.img"):
+        assert run("LgTS-DoorKey-v0", "--size", "7", "-o", str(tmp_path / name)) == 0
+        assert Image.open(tmp_path / name).format == "PNG"
+
+
 def test_bad_size_is_an_input_error(tmp_path):
     with pytest.raises(InputError, match="size must be at least 7"):
         run("LgTS-DoorKey-v0", "--size", "3", "-o", str(tmp_path / "x.png"))

@@ -71,4 +71,11 @@ def test_the_wrong_graph_or_flag_exits_2(run_lgts, tmp_path):
     assert status == 2 and "--tscl-tasks applies to --approach tscl" in err
     status, _, err = run_lgts("train", "--resume", tmp_path / "f", "--shaping", "potential")
     assert status == 2 and "do not pass --shaping" in err
-    assert not any((tmp_path / name).exists() for name in "abcde")
+    # the teacher's two approaches name their graph's kind: AgTS on an llm.json is LgTS
+    status, _, err = run_lgts(*base, "--approach", "agts", "--graph", LLM, "--out", tmp_path / "g")
+    assert status == 2 and "--approach agts reads the oracle graph" in err and "lgts" in err
+    status, _, err = run_lgts(*base, "--approach", "lgts", "--graph", ORACLE,
+                              "--out", tmp_path / "h")
+    assert status == 2 and "--approach lgts reads an LLM's graph" in err and "agts" in err
+    assert "Traceback" not in err
+    assert not any((tmp_path / name).exists() for name in "abcdegh")

@@ -235,6 +235,23 @@ def test_a_training_run_refuses_a_single_policy_approach(tmp_path):
         TrainingRun.create(tmp_path / "run", config("lfs"))
 
 
+@pytest.mark.parametrize(("approach", "graph", "match"), [
+    ("agts", LLM, "reads the oracle graph of an LTLf spec"),
+    ("agrs", LLM, "reads the oracle graph of an LTLf spec"),
+    ("lgts", ORACLE, "reads an LLM's graph"),
+    ("lgrs", ORACLE, "reads an LLM's graph"),
+])
+def test_a_run_refuses_a_graph_file_of_the_other_kind(tmp_path, approach, graph, match):
+    with pytest.raises(InputError, match=match):
+        create_run(tmp_path / "run", config(approach, graph=graph))
+    assert not (tmp_path / "run").exists()
+
+
+def test_lfs_reads_either_kind_of_graph_file(tmp_path):
+    create_run(tmp_path / "run", config("lfs", graph=LLM))
+    assert read_json(tmp_path / "run" / "run.json")["config"]["graph"] == LLM
+
+
 def test_a_second_process_cannot_train_a_locked_baseline_run(tmp_path):
     from lgts.rl.integrity import LOCK_FILE, acquire, release
 
