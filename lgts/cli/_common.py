@@ -86,8 +86,8 @@ def refuse_overwriting(outputs: Mapping[str, str | None],
                                   "writing would replace; choose another file")
 
 
-#: Suffixes that name a file format, in the form written in a refusal's suggestion:
-#: an output named with one of them must hold that format.
+#: Suffixes (lower case, with the dot) that name a file format, image or text: an output
+#: named with one of them must hold that format (:func:`refuse_wrong_suffix`).
 FORMAT_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".bmp", ".tif", ".tiff", ".webp", ".svg",
                    ".pdf", ".eps", ".ps", ".json", ".dot", ".gv", ".hoa", ".csv", ".toml")
 

@@ -48,7 +48,6 @@ def _run(args: argparse.Namespace) -> int:
     from lgts.errors import InputError, UnknownNameError
 
     refuse_wrong_suffix(args.output, "PNG", (".png",))
-
     if args.env_id not in gymnasium.registry:
         import minigrid  # noqa: F401  (registers the MiniGrid-* ids)
 
