@@ -147,7 +147,10 @@ class ApproachSummary:
         spec_success: ``spec_success_rate``, over the runs that report it.
         trials: finished runs.
         reached: runs that reached the goal.
-        wall_s: the mean wall-clock seconds of a run.
+        wall_s: the mean wall-clock seconds of a run (``stats.json``'s ``wall_s``: its
+            training time, summed over the sessions of a resumed run).
+        wall_range: the least and the most wall-clock seconds of a run (None when no
+            run records it).
         p_interactions: the two-sided p-value of Welch's t-test between this approach's
             interactions and those of the setting's :data:`REFERENCE` approach (None for
             the reference itself, or when either has fewer than 2 trials, no run that
@@ -163,6 +166,7 @@ class ApproachSummary:
     reached: int
     wall_s: Stat
     p_interactions: float | None = None
+    wall_range: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -332,6 +336,7 @@ def success_curve(run: Run) -> list[tuple[int, float]]:
 def _row(approach: str, runs: Sequence[Run], p: float | None = None) -> ApproachSummary:
     specs = [r.result["spec_success_rate"] for r in runs
              if r.result.get("spec_success_rate") is not None]
+    walls = [float(r.stats["wall_s"]) for r in runs if r.stats.get("wall_s") is not None]
     return ApproachSummary(
         approach=approach,
         interactions=Stat.of(r.result["interactions"] for r in runs),
@@ -339,8 +344,9 @@ def _row(approach: str, runs: Sequence[Run], p: float | None = None) -> Approach
         spec_success=Stat.of(specs),
         trials=len(runs),
         reached=sum(1 for r in runs if r.result.get("converged")),
-        wall_s=Stat.of(float(r.stats["wall_s"]) for r in runs if "wall_s" in r.stats),
+        wall_s=Stat.of(walls),
         p_interactions=p,
+        wall_range=(min(walls), max(walls)) if walls else None,
     )
 
 

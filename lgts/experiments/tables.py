@@ -1,7 +1,8 @@
 r"""The paper's tables from :func:`lgts.experiments.aggregate.summarise`: Markdown, CSV, LaTeX.
 
 Per setting: approach, interactions (mean ± SD), success (mean ± SD), spec success
-(mean ± SD, where the runs report it), goal reached (runs) and trials, then the graph
+(mean ± SD, where the runs report it), goal reached (runs), trials and the wall-clock of
+a run (the least to the most; Markdown and CSV), then the graph
 edit distance between the LLM graphs and the oracle graph, and Welch's t-test of each
 approach's interactions against LgTS's (a sentence under the table, a CSV column, the
 LaTeX caption). Markdown renders on a code host (GitHub tables); LaTeX uses booktabs
@@ -18,7 +19,8 @@ from collections.abc import Mapping, Sequence
 from lgts.experiments.aggregate import REFERENCE, SettingSummary, Stat
 
 FORMATS = ("md", "csv", "latex")
-HEADER = ("approach", "interactions", "success", "spec success", "goal reached", "trials")
+HEADER = ("approach", "interactions", "success", "spec success", "goal reached", "trials",
+          "wall-clock per run")
 
 
 def render(summaries: Sequence[SettingSummary], fmt: str, *,
@@ -58,11 +60,12 @@ def markdown(summaries: Sequence[SettingSummary], *,
         lines.append(_describe(summary))
         lines.append("")
         lines.append("| " + " | ".join(HEADER) + " |")
-        lines.append("| --- | ---: | ---: | ---: | ---: | ---: |")
+        lines.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
         for row in summary.rows:
             lines.append("| " + " | ".join([
                 row.approach, _md(row.interactions, 0), _md(row.success, 2),
                 _md(row.spec_success, 2), f"{row.reached}/{row.trials}", str(row.trials),
+                _clock_range(row.wall_range),
             ]) + " |")
         lines.append("")
         tests = _tests(summary)
@@ -96,7 +99,7 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
                      "interactions_mean", "interactions_sd", "success_mean", "success_sd",
                      "spec_success_mean", "spec_success_sd", "spec_success_n",
                      "ged_mean", "ged_sd", "ged_graphs", "wall_s_mean",
-                     f"p_interactions_vs_{REFERENCE}"])
+                     f"p_interactions_vs_{REFERENCE}", "wall_s_min", "wall_s_max"])
     for summary in summaries:
         s = summary.setting
         ged = summary.ged
@@ -109,6 +112,7 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
                 _num(None if ged is None else ged.stat.mean),
                 _num(None if ged is None else ged.stat.sd), 0 if ged is None else ged.stat.n,
                 _num(row.wall_s.mean), _num(row.p_interactions),
+                *((_num(v) for v in row.wall_range) if row.wall_range else ("", "")),
             ])
     return buffer.getvalue()
 
@@ -163,6 +167,34 @@ def _p(p: float) -> str:
     if p < 0.001:
         return "< 0.001"
     return f"{p:.2g}" if p < 0.1 else f"{p:.2f}"
+
+
+def _clock(seconds: float) -> str:
+    """Seconds on the clock, as ``43s``, ``7m48s`` or ``1h19m45s`` (rounded to the second).
+
+    Examples:
+        >>> [_clock(v) for v in (42.6, 468.2, 2614.0, 4785.4)]
+        ['43s', '7m48s', '43m34s', '1h19m45s']
+    """
+    total = int(round(seconds))
+    hours, rest = divmod(total, 3600)
+    minutes, secs = divmod(rest, 60)
+    if hours:
+        return f"{hours}h{minutes:02d}m{secs:02d}s"
+    return f"{minutes}m{secs:02d}s" if minutes else f"{secs}s"
+
+
+def _clock_range(span: tuple[float, float] | None) -> str:
+    """The least to the most wall-clock of a row's runs (one figure when they agree).
+
+    Examples:
+        >>> _clock_range((468.2, 2614.0)), _clock_range((60.0, 60.4)), _clock_range(None)
+        ('7m48s–43m34s', '1m00s', '–')
+    """
+    if span is None:
+        return "–"
+    low, high = _clock(span[0]), _clock(span[1])
+    return low if low == high else f"{low}–{high}"
 
 
 def _describe(summary: SettingSummary) -> str:

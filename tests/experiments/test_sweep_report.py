@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
 import re
@@ -64,12 +66,12 @@ def test_tables_of_loose_runs(runs):
     assert agts.p_interactions is None  # agts never reached the goal: only budgets
     assert summaries[1].ged is None  # no oracle graph among its runs
     md = render(summaries, "md")
-    assert "| lgts | 5,000 ± 1,414 | 0.95 ± 0.07 | 0.85 ± 0.07 | 2/2 | 2 |" in md
-    assert "| agts | 10,000 ± 0 | 0.00 ± 0.00 | – | 0/3 | 3 |" in md
+    assert "| lgts | 5,000 ± 1,414 | 0.95 ± 0.07 | 0.85 ± 0.07 | 2/2 | 2 | 10s |" in md
+    assert "| agts | 10,000 ± 0 | 0.00 ± 0.00 | – | 0/3 | 3 | 10s |" in md
     assert "Graph edit distance, LLM graphs to the oracle graph: 2.00 over 1 graph(s)." in md
     assert "Welch's" not in md
-    assert "| lgts | 7 ± 0 | 1.00 ± 0.00 | – | 2/2 | 2 |" in md
-    assert "| lgts | 9 | 1.00 | – | 1/1 | 1 |" in md  # one trial: no SD
+    assert "| lgts | 7 ± 0 | 1.00 ± 0.00 | – | 2/2 | 2 | 10s |" in md
+    assert "| lgts | 9 | 1.00 | – | 1/1 | 1 | 10s |" in md  # one trial: no SD
     tex = render(summaries, "latex")
     assert "\\toprule" in tex and "\\bottomrule" in tex
     assert "lgts & $(5.00 \\pm 1.41) \\times 10^{3}$ & $0.95 \\pm 0.07$ & $0.85 \\pm 0.07$ & 2" \
@@ -77,7 +79,8 @@ def test_tables_of_loose_runs(runs):
     rows = render(summaries, "csv").splitlines()
     assert rows[0].startswith("setting,env,axis,approach,trials,reached,interactions_mean")
     assert rows[1].startswith("LgTS-DoorKey-v0 size=7,LgTS-DoorKey-v0,,lgts,2,2,5000,")
-    assert rows[0].endswith(",p_interactions_vs_lgts") and rows[1].endswith(",")
+    assert rows[0].endswith(",p_interactions_vs_lgts,wall_s_min,wall_s_max")
+    assert rows[1].endswith(",,10,10")
 
 
 def test_welch_test_against_lgts(tmp_path):
@@ -97,10 +100,30 @@ def test_welch_test_against_lgts(tmp_path):
     assert lgts.p_interactions is None and tscl.p_interactions is None  # one trial
     md = render([summary], "md")
     assert "Welch's t-test of the interactions against lgts (two-sided p): agts 0.13.\n" in md
-    rows = render([summary], "csv").splitlines()
-    assert float(rows[2].rsplit(",", 1)[1]) == pytest.approx(agts.p_interactions)
-    assert rows[3].endswith(",")
+    rows = list(csv.DictReader(io.StringIO(render([summary], "csv"))))
+    assert float(rows[1]["p_interactions_vs_lgts"]) == pytest.approx(agts.p_interactions)
+    assert rows[2]["p_interactions_vs_lgts"] == ""
     assert "agts 0.13." in render([summary], "latex")
+
+
+def test_the_wall_clock_of_a_run_is_its_least_to_its_most(tmp_path):
+    for seed, wall in enumerate([468.2, 2614.0, None]):  # None: a run that does not say
+        fake_run(tmp_path / f"lgts-{seed}", approach="lgts", seed=seed, interactions=1000,
+                 success=1.0, converged=True, graph=LLM, wall=wall)
+    fake_run(tmp_path / "agts-0", approach="agts", seed=0, interactions=1000, success=1.0,
+             converged=True, graph=ORACLE, graph_path="oracle.ltlf", wall=4785.4)
+    fake_run(tmp_path / "tscl-0", approach="tscl", seed=0, interactions=1000, success=1.0,
+             converged=True, graph=ORACLE, graph_path="oracle.ltlf", wall=None)
+    (summary,) = summarise(collect(tmp_path))
+    lgts, agts, tscl = summary.rows
+    assert lgts.wall_range == (468.2, 2614.0) and lgts.wall_s.n == 2
+    assert agts.wall_range == (4785.4, 4785.4) and tscl.wall_range is None
+    md = render([summary], "md")
+    assert "| 3/3 | 3 | 7m48s–43m34s |" in md
+    assert "| 1/1 | 1 | 1h19m45s |" in md and "| 1/1 | 1 | – |" in md
+    rows = list(csv.DictReader(io.StringIO(render([summary], "csv"))))
+    assert [(r["wall_s_min"], r["wall_s_max"]) for r in rows] == [
+        ("468.2", "2614"), ("4785.4", "4785.4"), ("", "")]
 
 
 def test_success_curve_is_the_best_chain(runs):
