@@ -18,8 +18,9 @@ if TYPE_CHECKING:
     from lgts.logic import Formula
 
 __all__ = ["DEEP", "add_run_options", "add_teacher_options", "continue_hint", "float_option",
-           "int_option", "nesting_guard", "refuse_on_resume", "refuse_overwriting",
-           "refuse_wrong_suffix", "seed_option", "timeout_option", "write_output"]
+           "int_option", "nesting_guard", "output_format", "refuse_on_resume",
+           "refuse_overwriting", "refuse_wrong_suffix", "seed_option", "timeout_option",
+           "write_output"]
 
 
 #: A formula at least this deep, or with at least this many atoms, may exhaust Python's
@@ -122,6 +123,32 @@ def refuse_wrong_suffix(output: str | None, writes: str, fits: tuple[str, ...],
         hint = f"; name it {name}" if name is not None else ""
         raise InputError(f"{output}: {flag} names a {suffix} file, but this writes "
                          f"{writes}{hint}")
+
+
+def output_format(output: str | None, given: str | None, suffixes: Mapping[str, str],
+                  default: str, name: Callable[[str], str] = str.upper) -> str:
+    """The format a command writes: ``--format``, else the one ``-o``'s suffix names.
+
+    Args:
+        output: the ``-o`` path (None or ``-``: standard output).
+        given: the ``--format`` value (None: not given).
+        suffixes: file suffix (lower case, with the dot) -> the format it names.
+        default: the format when neither says one.
+        name: the format as a refusal names it.
+
+    Raises:
+        InputError: ``-o``'s suffix names another format than the one chosen
+            (:func:`refuse_wrong_suffix`).
+    """
+    from pathlib import PurePath
+
+    fmt = given
+    if fmt is None:
+        suffix = PurePath(output).suffix.lower() if output not in (None, "-") else ""
+        fmt = suffixes.get(suffix, default)
+    refuse_wrong_suffix(output, name(fmt),
+                        tuple(suffix for suffix, f in suffixes.items() if f == fmt))
+    return fmt
 
 
 def add_teacher_options(p: argparse._ActionsContainer, *, default: str | None,

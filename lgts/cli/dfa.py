@@ -7,7 +7,6 @@ file, checking ``--timeout`` and translating with the chosen backend.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from lgts.names import BACKEND_NAMES
@@ -124,23 +123,14 @@ def translate(
 
 def _run(args: argparse.Namespace) -> int:
     from lgts.automata.formats import FORMATS, render
-    from lgts.cli._common import (
-        nesting_guard,
-        refuse_overwriting,
-        refuse_wrong_suffix,
-        write_output,
-    )
+    from lgts.cli._common import nesting_guard, output_format, refuse_overwriting, write_output
     from lgts.errors import UnknownNameError
 
-    fmt = args.format
-    if fmt is None:
-        suffix = Path(args.output).suffix.lower() if args.output not in (None, "-") else ""
-        fmt = _SUFFIX_FORMAT.get(suffix, "text")
-    if fmt not in FORMATS:
-        raise UnknownNameError("format", fmt, FORMATS)
+    if args.format is not None and args.format not in FORMATS:
+        raise UnknownNameError("format", args.format, FORMATS)
     refuse_overwriting({"-o": args.output}, [args.spec])
-    refuse_wrong_suffix(args.output, f"{fmt} (--format {fmt})",
-                        tuple(s for s, name in _SUFFIX_FORMAT.items() if name == fmt) or (".txt",))
+    fmt = output_format(args.output, args.format, _SUFFIX_FORMAT, "text",
+                        name=lambda f: f"{f} (--format {f})")
     formula = load_spec(args.spec, args.timeout)
     dfa = translate(formula, args, args.spec)
     with nesting_guard(args.spec, formula, step=f"print its DFA as {fmt}"):

@@ -43,15 +43,10 @@ def register(sub: Any) -> None:
 def _run(args: argparse.Namespace) -> int:
     import json
 
-    from lgts.cli._common import refuse_overwriting, refuse_wrong_suffix, warn_graph, write_output
+    from lgts.cli._common import output_format, refuse_overwriting, warn_graph, write_output
 
     refuse_overwriting({"-o": args.output}, [args.input])
-    fmt = args.format
-    if fmt is None:
-        suffix = Path(args.output).suffix.lower() if args.output not in (None, "-") else ""
-        fmt = _SUFFIX_FORMAT.get(suffix, "dot")
-    fits = tuple(suffix for suffix, name in _SUFFIX_FORMAT.items() if name == fmt)
-    refuse_wrong_suffix(args.output, fmt.upper(), fits)
+    fmt = output_format(args.output, args.format, _SUFFIX_FORMAT, "dot")
     path = Path(args.input)
     if path.suffix.lower() == ".json":
         graph, _, _ = load_llm_graph(path, args.domain)

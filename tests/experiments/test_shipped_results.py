@@ -10,6 +10,7 @@ hand-written tables of docs/results.md are checked against the report they stand
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
 
@@ -67,6 +68,7 @@ def _cells(line: str) -> list[str]:
     return [cell.strip() for cell in line.strip().strip("|").split("|")]
 
 
+@functools.cache
 def _report_rows(out: str) -> dict[str, dict[str, str]] | None:
     """approach -> column -> cell of a one-setting report (None: several settings)."""
     lines = (ROOT / out / "report.md").read_text(encoding="utf-8").splitlines()
