@@ -5,12 +5,14 @@ experiments/results/ (``lgts report experiments/results/X -o docs/results/Y``). 
 tests run every such command's aggregation again and compare its Markdown with the
 committed ``report.md``, so a run added to (or removed from) experiments/results/ without
 regenerating the report it feeds fails here, and so does a report edited by hand. The
-hand-written tables of docs/results.md are checked against the report they stand under.
+hand-written tables of docs/results.md are checked against the report they stand under,
+and the grid-size section's per-run tables against the result files of their runs.
 """
 
 from __future__ import annotations
 
 import functools
+import json
 import re
 from pathlib import Path
 
@@ -127,3 +129,82 @@ def test_the_docs_tables_agree_with_their_reports():
             assert wall.startswith(want["wall-clock per run"]), where
         checked += 1
     assert checked >= 22  # Q1 6, Q2 6 and 2 (the progress teacher), Q3 2, Q4 6
+
+
+def _section(title: str) -> list[tuple[int, str]]:
+    """(line number, line) of the docs/results.md section whose heading starts so."""
+    lines = RESULTS_DOC.read_text(encoding="utf-8").splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(f"## {title}"))
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")),
+               len(lines))
+    return [(i + 1, lines[i]) for i in range(start, end)]
+
+
+def _result(folder: Path) -> dict:
+    assert (folder / "result.json").is_file(), f"{folder.relative_to(ROOT)} has no result.json"
+    return json.loads((folder / "result.json").read_text(encoding="utf-8"))
+
+
+#: A run's cell in the grid-size table: its interactions to the goal, or "–" and the
+#: success it was evaluated at when it spent its budget.
+GRID_RUN = re.compile(r"^(?:(?P<interactions>[\d,]+)|– \((?P<success>[\d.]+)\))$")
+
+
+def test_the_grid_size_table_quotes_its_runs():
+    """Each cell of the grid-size table lists its runs by seed (0, 1, ...): the
+    interactions to the goal of a converged run, "– (success)" of one that was not."""
+    section = _section("Grid size on DoorKey")
+    header_at = next(i for i, (_, line) in enumerate(section) if line.startswith("| size |"))
+    approaches = [APPROACH_NAMES[cell.split()[0]] for cell in _cells(section[header_at][1])[1:]]
+    checked = 0
+    for number, line in section[header_at + 2:]:
+        if not line.startswith("|"):
+            break
+        size, *cells = _cells(line)
+        for approach, cell in zip(approaches, cells):
+            for seed, entry in enumerate(cell.split("; ")):
+                where = f"docs/results.md:{number} (size {size}, {approach}, seed {seed})"
+                match = GRID_RUN.match(entry)
+                assert match, f"{where}: cannot read {entry!r}"
+                folders = sorted((ROOT / "experiments/results/grid_size_doorkey"
+                                  / f"size{size}").glob(f"{approach}-*-seed{seed}"))
+                assert len(folders) == 1, f"{where}: no run folder"
+                result = _result(folders[0])
+                if match["interactions"]:
+                    assert result["converged"], f"{where}: the run did not converge"
+                    assert int(match["interactions"].replace(",", "")) \
+                        == result["interactions"], where
+                else:
+                    assert not result["converged"], f"{where}: the run converged"
+                    assert float(match["success"]) == result["success_rate"], where
+                checked += 1
+    assert checked >= 32  # 4 sizes, 4 approaches, 2 seeds or more
+
+
+def test_the_single_seed_size_table_quotes_its_runs():
+    """The shaped baselines' rows at other sizes (one seed each) quote the run in
+    experiments/results/baselines/<approach>-size<N>-s0; the 10-seed rows are Q1's."""
+    section = _section("Grid size on DoorKey")
+    checked, header = 0, None
+    for number, line in section:
+        if line.startswith("| approach | size |"):
+            header = _cells(line)
+            continue
+        if header is None or not line.startswith("| ") or line.startswith("| ---"):
+            continue
+        row = dict(zip(header, _cells(line)))
+        if "seeds)" in row["interactions"]:
+            continue
+        approach = APPROACH_NAMES[row["approach"]]
+        where = f"docs/results.md:{number} ({approach}, size {row['size']})"
+        folder = ROOT / "experiments/results/baselines" / f"{approach}-size{row['size']}-s0"
+        result = _result(folder)
+        stats = json.loads((folder / "stats.json").read_text(encoding="utf-8"))
+        assert LEADING_NUMBER.match(row["interactions"]).group(0) \
+            == f"{result['interactions']:,}", where
+        assert row["converged"] == ("yes" if result["converged"] else "no"), where
+        assert float(row["success"]) == result["success_rate"], where
+        assert float(row["spec success"]) == result["spec_success_rate"], where
+        assert row["wall-clock"].startswith(f"{stats['wall_s']:,.0f} s"), where
+        checked += 1
+    assert checked >= 6
