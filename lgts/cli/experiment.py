@@ -65,15 +65,18 @@ def _run(args: argparse.Namespace) -> int:
     if args.ray_steps is not None and args.ray is None:
         raise InputError("--ray-steps needs --ray")
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None
-    approaches = parse_list(args.approaches, "--approaches") if args.approaches else None
-    settings = parse_list(args.settings, "--settings") if args.settings else None
+    approaches = parse_list(args.approaches, "--approaches") \
+        if args.approaches is not None else None
+    settings = parse_list(args.settings, "--settings") if args.settings is not None else None
     sweep = load_sweep(args.file, budget=args.budget, seeds=seeds, approaches=approaches,
                        settings=settings)
     _check_envs(sweep)
     jobs = sweep.jobs()
     out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
-    if out.exists() and not out.is_dir():
-        raise InputError(f"{out}: not a folder (--out names the sweep's folder)")
+    _check_out(out, [setting.name for setting in sweep.settings])
+    if args.tensorboard is not None:
+        _check_folder(Path(args.tensorboard), "--tensorboard", "the logs' folder")
+    oracle_graphs = sweep.oracle_graphs()  # an oracle no job reads is loaded for the report
     if args.dry_run:
         print(_dry_run(sweep, jobs, out))
         return 0
@@ -92,7 +95,7 @@ def _run(args: argparse.Namespace) -> int:
 
     header = {"file": str(args.file), "description": sweep.description, "axis": sweep.axis,
               "settings": {s.name: {**s.to_json(), "oracle_graph": g}
-                           for s, g in zip(sweep.settings, sweep.oracle_graphs().values())}}
+                           for s, g in zip(sweep.settings, oracle_graphs.values())}}
     if args.ray is not None:
         runner: Any = RayRunner(args.ray, workers=args.workers,
                                 steps=args.ray_steps or DEFAULT_RAY_STEPS,
@@ -122,6 +125,47 @@ def _cores() -> int:
     from lgts.experiments.runners import default_workers
 
     return default_workers()
+
+
+def _check_folder(path: Path, flag: str, what: str) -> None:
+    """Refuse a folder ``flag`` names (``what`` it holds) that is a file, or under one."""
+    from lgts.errors import InputError
+
+    for folder in (path, *path.parents):
+        if folder.exists() and not folder.is_dir():
+            under = "" if folder == path else f", it lies under the file {folder}"
+            raise InputError(f"{path}: not a folder ({flag} names {what}{under})")
+
+
+def _check_out(out: Path, settings: list[str]) -> None:
+    """Refuse an ``--out`` that is no sweep's folder (a file, a run directory, a home).
+
+    A folder with a ``sweep.json`` of ``lgts experiment`` is taken; one without it only
+    when it holds nothing but folders named after the sweep's ``settings`` (a sweep whose
+    ``sweep.json`` was removed).
+
+    Raises:
+        InputError: names the folder (or its ``sweep.json``) and what is wrong.
+    """
+    from lgts.errors import InputError
+    from lgts.experiments.runners import SWEEP_FILE, SWEEP_FORMAT
+    from lgts.io import read_json
+
+    _check_folder(out, "--out", "the sweep's folder")
+    if not out.is_dir():
+        return
+    sweep_file = out / SWEEP_FILE
+    if not sweep_file.exists():
+        other = sorted(p.name for p in out.iterdir() if p.name not in settings or not p.is_dir())
+        if other:
+            raise InputError(f"{out}: not a sweep's folder (no {SWEEP_FILE}, and it holds "
+                             f"{other[0]}); use another --out, or an empty folder")
+        return
+    data = read_json(sweep_file) if sweep_file.is_file() else None
+    if not isinstance(data, dict) or data.get("format") != SWEEP_FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise InputError(f"{sweep_file}: not the sweep file of lgts experiment (format "
+                         f"{found!r}); use another --out")
 
 
 def _check_envs(sweep: Any) -> None:

@@ -66,7 +66,12 @@ def check_directory(job: Mapping[str, Any], directory: str | os.PathLike[str]) -
             return
         raise InputError(f"{directory}: job {job['id']}'s run directory holds something "
                          f"other than a run (no {RUN_FILE}); move it away or use another --out")
+    from lgts.rl.integrity import reading
+
     data = read_json(directory / RUN_FILE)
+    with reading(directory / RUN_FILE, "run file"):
+        if not isinstance(data, dict) or not isinstance(data.get("config", {}), dict):
+            raise InputError("not a run file (a JSON object with a table 'config')")
     have = dict(data.get("config", {}))
     want = dict(job["config"])
     have.pop("graph", None)

@@ -144,6 +144,43 @@ def _pool_job(job: dict[str, Any], directory: str, tensorboard: Path | None) -> 
     return run_job(job, directory, tensorboard=tensorboard, progress=progress)
 
 
+#: Seconds :func:`check_ray_address` waits for a cluster's port to accept a connection.
+RAY_CONNECT_TIMEOUT = 5.0
+
+
+def check_ray_address(address: str, timeout: float = RAY_CONNECT_TIMEOUT) -> None:
+    """Refuse a Ray address that is malformed or where nothing accepts a connection.
+
+    ``ray.init`` given a port where no cluster runs retries for minutes before it gives
+    up, and takes text that is no address as a ValueError; this answers in at most
+    ``timeout`` seconds.
+
+    Raises:
+        InputError: ``address`` is not ``HOST:PORT`` (or ``ray://HOST:PORT``), or a TCP
+            connection to it fails; names the address.
+
+    Examples:
+        >>> check_ray_address("head-node")
+        Traceback (most recent call last):
+        ...
+        lgts.errors.InputError: --ray: expected auto or a cluster's address HOST:PORT \
+(or ray://HOST:PORT), got 'head-node'
+    """
+    import socket
+
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    host = host.strip("[]")  # an IPv6 address in brackets
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise InputError(f"--ray: expected auto or a cluster's address HOST:PORT (or "
+                         f"ray://HOST:PORT), got {address!r}")
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout).close()
+    except OSError as err:
+        reason = "timed out" if isinstance(err, TimeoutError) else err.strerror or str(err)
+        raise InputError(f"--ray {address}: no Ray cluster answers there ({reason}); start "
+                         "one with ray start --head, or use --ray auto") from None
+
+
 class RayRunner:
     """Jobs as Ray tasks of one CPU each; run directories travel as bytes.
 
@@ -157,7 +194,8 @@ class RayRunner:
             workers' logs travel back with the run directories).
 
     Raises:
-        InputError: Ray is not installed.
+        InputError: Ray is not installed, or ``address`` is not ``HOST:PORT`` or nothing
+            answers there (:func:`check_ray_address`).
     """
 
     def __init__(self, address: str | None = "auto", *, workers: int | None = None,
@@ -173,6 +211,7 @@ class RayRunner:
         if not ray.is_initialized():
             kwargs: dict[str, Any] = {"log_to_driver": False}
             if address not in (None, "auto"):
+                check_ray_address(address)
                 kwargs["address"] = address
             ray.init(**kwargs)
         cpus = int(ray.cluster_resources().get("CPU", 1))

@@ -192,16 +192,23 @@ class Sweep:
         return values
 
     def oracle_graphs(self) -> dict[str, dict[str, Any] | None]:
-        """Setting name -> the oracle graph's JSON (None when the setting has none)."""
+        """Setting name -> the oracle graph's JSON (None when the setting has none).
+
+        Raises:
+            InputError: an oracle spec does not load (names the setting).
+        """
         from lgts.loading import load_graph
 
         out: dict[str, dict[str, Any] | None] = {}
         for setting in self.settings:
             if setting.oracle is None:
                 out[setting.name] = None
-            else:
+                continue
+            try:
                 out[setting.name] = load_graph(setting.oracle.path,
                                                setting.domain).graph.to_json()
+            except InputError as err:  # say which setting of which file
+                raise InputError(f"{self.file}: setting {setting.name!r}: {err}") from None
         return out
 
 
@@ -241,6 +248,11 @@ def load_sweep(
         if key in train:
             _table(train[key], f"[train] {key}", file)
     overrides = _overrides(data, settable, APPROACHES, file)
+    listed = data.get("approaches")
+    for approach in overrides:  # an override the file's jobs never read is a slip
+        if isinstance(listed, list) and approach not in listed:
+            raise InputError(f"{file}: [overrides.{approach}]: approach {approach!r} is not "
+                             f"in the file's approaches ({', '.join(map(str, listed))})")
     if budget is not None:
         _check_int("--budget", budget, 0, file)
         for table in overrides.values():
@@ -395,13 +407,13 @@ def _setting(item: Any, index: int, base: Path, file: str) -> Setting:
     if item.get("oracle") is not None:
         if not isinstance(item["oracle"], str):
             raise InputError(f"{where}: oracle must be a path, got {item['oracle']!r}")
-        oracle = GraphSource("oracle", "oracle", _resolve(base, item["oracle"], where))
+        oracle = GraphSource("oracle", "oracle", _resolve(base, item["oracle"], where, "oracle"))
     llm_items = item.get("llm", [])
     if isinstance(llm_items, str):
         llm_items = [llm_items]
     if not isinstance(llm_items, list) or not all(isinstance(p, str) for p in llm_items):
         raise InputError(f"{where}: llm must be a path or a list of paths, got {llm_items!r}")
-    paths = [_resolve(base, p, where) for p in llm_items]
+    paths = [_resolve(base, p, where, "llm") for p in llm_items]
     for i, path in enumerate(paths):
         if path in paths[:i]:
             raise InputError(f"{where}: llm lists {llm_items[i]} twice (as {path})")
@@ -424,11 +436,25 @@ def _graph_names(paths: Sequence[str]) -> list[str]:
     return [s if s != "oracle" else "oracle-llm" for s in stems]
 
 
-def _resolve(base: Path, path: str, where: str) -> str:
+def _resolve(base: Path, path: str, where: str, key: str) -> str:
+    """``path`` against the sweep file's folder; ``key``: ``oracle`` (a spec) or ``llm``.
+
+    The kind is the file's suffix, as :func:`lgts.loading.load_graph` reads it: a
+    ``*.json`` file is an LLM answer, any other an LTLf spec.
+    """
     full = Path(os.path.normpath(base / path))
+    if full.is_dir():
+        raise InputError(f"{where}: {key} {path}: a folder, not a file")
     if not full.is_file():
         raise InputError(f"{where}: {path}: no such file (paths are relative to the sweep "
                          f"file's folder, {base})")
+    is_llm = full.suffix.lower() == ".json"
+    if key == "llm" and not is_llm:
+        raise InputError(f"{where}: llm {path}: an LTLf spec, not an LLM answer (an "
+                         "llm.json); a spec is the setting's oracle")
+    if key == "oracle" and is_llm:
+        raise InputError(f"{where}: oracle {path}: an LLM answer (a .json file), not an "
+                         "LTLf spec; LLM answers go in llm")
     return str(full)
 
 
