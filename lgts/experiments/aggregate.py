@@ -419,6 +419,10 @@ def _sweep_file(path: Path) -> dict[str, Any]:
         if not isinstance(settings, dict) or not all(isinstance(v, dict)
                                                       for v in settings.values()):
             raise InputError("'settings' must be a table of settings")
+        if not isinstance(data.get("axis") or "", str):
+            raise InputError(f"'axis' must be the axis' name, got {data['axis']!r}")
+        for name, info in settings.items():
+            _sweep_setting(name, info)
         jobs = data.get("jobs", [])
         if not isinstance(jobs, list) or not all(isinstance(job, dict) for job in jobs):
             raise InputError("'jobs' must be a list of jobs")
@@ -426,8 +430,26 @@ def _sweep_file(path: Path) -> dict[str, Any]:
             for key in ("dir", "setting", "approach", "graph", "graph_kind"):
                 if not isinstance(job.get(key), str):
                     raise InputError(f"job {job.get('id', '?')!r}: {key!r} must be a string")
+            if Path(job["dir"]).is_absolute() or ".." in Path(job["dir"]).parts:
+                raise InputError(f"job {job.get('id', '?')!r}: 'dir' must be a folder inside "
+                                 f"the sweep's, got {job['dir']!r}")
             check_int(f"job {job.get('id', '?')!r}: seed", job.get("seed"), low=0)
     return data
+
+
+def _sweep_setting(name: str, info: Mapping[str, Any]) -> None:
+    """Check the parts of one setting of a ``sweep.json`` the report reads."""
+    from lgts.graphs.subgoal import SubgoalGraph
+
+    where = f"setting {name!r}"
+    if not isinstance(info.get("env", ""), str):
+        raise InputError(f"{where}: env must be a string, got {info['env']!r}")
+    if not isinstance(info.get("env_kwargs") or {}, dict):
+        raise InputError(f"{where}: env_kwargs must be a table, got {info['env_kwargs']!r}")
+    if info.get("axis") is not None:
+        check_float(f"{where}: axis", info["axis"])
+    if info.get("oracle_graph") is not None:
+        SubgoalGraph.from_json(info["oracle_graph"], file=f"{where}: oracle_graph")
 
 
 def _object(path: Path, what: str) -> dict[str, Any]:
@@ -478,6 +500,10 @@ def _run_file(path: Path) -> dict[str, Any]:
             raise InputError(f"env_kwargs must be a table, got {config['env_kwargs']!r}")
         if data.get("graph") is not None and not isinstance(data["graph"], dict):
             raise InputError(f"'graph' must be a JSON object, got {type(data['graph']).__name__}")
+        if data.get("graph") is not None:  # the edit distance and the figures read it
+            from lgts.graphs.subgoal import SubgoalGraph
+
+            SubgoalGraph.from_json(data["graph"], file="key 'graph'")
     return data
 
 

@@ -66,7 +66,7 @@ from lgts.graphs.shaping import GraphShaping, ShapingMode
 from lgts.graphs.subgoal import Edge, SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
 from lgts.rl.evaluate import ChainEvaluation
-from lgts.rl.integrity import acquire, release
+from lgts.rl.integrity import DamagedRunFile, acquire, release
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CURVE_COLUMNS,
@@ -686,16 +686,21 @@ def evaluate_saved_run(
         raise InputError(f"{directory}: the run has not finished (no {RESULT_FILE}); "
                          "finish it with lgts train --resume")
     run = PolicyRun.open(directory)
+    result = read_json(result_path)  # both read before anything is written
+    if not isinstance(result, dict):
+        raise DamagedRunFile(f"{result_path}: not a result (a JSON object), got "
+                             f"{type(result).__name__}")
+    stats_path = directory / STATS_FILE
+    stats = read_json(stats_path) if write and stats_path.is_file() else {}
+    if not isinstance(stats, dict):
+        stats = {}  # a damaged stats.json is rewritten
     k = episodes if episodes is not None else (run.config.eval_episodes or DEFAULT_EPISODES)
     evaluation = run.evaluate(k, seed=seed, deterministic=deterministic)
-    result = read_json(result_path)
     result["success_rate"] = evaluation.success_rate
     result["spec_success_rate"] = evaluation.spec_success_rate
     result[EVALUATED_CHAIN_KEY] = [run.graph.start, run.graph.goal]
     if write:
         write_json(result_path, result)
-        stats_path = directory / STATS_FILE
-        stats = read_json(stats_path) if stats_path.is_file() else {}
         stats["evaluation"] = evaluation.to_dict()
         write_json(stats_path, stats)
     return evaluation, result

@@ -47,7 +47,7 @@ from typing import Any
 
 from lgts.curriculum import Teacher, result_dict
 from lgts.curriculum.edges import resolve_node
-from lgts.errors import InputError, LgtsError
+from lgts.errors import InputError, LgtsError, UnknownNameError
 from lgts.graphs.subgoal import Edge, SubgoalGraph, edge_name
 from lgts.io import atomic_write, read_json, write_json
 from lgts.logic.formula import Formula
@@ -516,6 +516,7 @@ def evaluate_run(
     """
     directory = Path(directory)
     config, graph = read_run(directory)
+    _check_run_env(config, directory)
     if config.approach in SINGLE_POLICY_APPROACHES:
         from lgts.rl.approaches import evaluate_saved_run
 
@@ -529,8 +530,8 @@ def evaluate_run(
     with reading(result_path, "result file"):
         if not isinstance(result, dict):
             raise InputError(f"not a result (a JSON object), got {type(result).__name__}")
-        chain = list(result.get("chain") or result.get(EVALUATED_CHAIN_KEY) or [])
-        if not all(isinstance(node, str) for node in chain):
+        chain = result.get("chain") or result.get(EVALUATED_CHAIN_KEY) or []
+        if not isinstance(chain, list) or not all(isinstance(node, str) for node in chain):
             raise InputError(f"'chain' must be a list of node names, got {chain!r}")
     if not chain:  # a run that did not converge, finished before runs named the path
         chain = budget_chain(graph, _last_success(directory)) or []
@@ -544,6 +545,10 @@ def evaluate_run(
             raise InputError(f"{result_path}: the chain's edge {edge_name(edge)} is not in the "
                              "run's graph")
     policies = _saved_policies(directory, config, graph, chain, deterministic)
+    stats_path = directory / STATS_FILE  # read before anything is written: an unreadable
+    stats = read_json(stats_path) if write and stats_path.is_file() else {}  # one stops it
+    if not isinstance(stats, dict):
+        stats = {}  # a damaged stats.json is rewritten
     lock = acquire(directory) if write else None
     try:
         evaluation = evaluate_chain(env_factory(config), graph, chain, policies,
@@ -554,10 +559,6 @@ def evaluate_run(
         result[EVALUATED_CHAIN_KEY] = chain
         if write:
             write_json(result_path, result)
-            stats_path = directory / STATS_FILE
-            stats = read_json(stats_path) if stats_path.is_file() else {}
-            if not isinstance(stats, dict):
-                stats = {}  # a damaged stats.json is rewritten
             stats["evaluation"] = evaluation.to_dict()
             write_json(stats_path, stats)
     finally:
@@ -603,13 +604,14 @@ def evaluate_path(
     """
     directory = Path(directory)
     config, graph = read_run(directory)
+    _check_run_env(config, directory)
     if config.approach in SINGLE_POLICY_APPROACHES:
         raise InputError(f"{directory}: approach {config.approach!r} trains one policy from "
                          "the start to the goal; it has no path of edge policies to choose")
     if (path is None) == (to is None):
         raise InputError("give the path to evaluate or the node to reach, not both or neither")
     if path is not None:
-        chain = [resolve_node(node, graph.nodes) for node in path]
+        chain = [resolve_node(node, graph.nodes, where=f"{directory}: --path") for node in path]
         if not chain or chain[0] != graph.start:
             raise InputError(f"a path starts at the graph's start {graph.start!r}, got "
                              f"{' -> '.join(chain) or 'no node'}")
@@ -617,7 +619,7 @@ def evaluate_path(
             graph.check_edge(edge)
     else:
         assert to is not None
-        to = resolve_node(to, graph.nodes)
+        to = resolve_node(to, graph.nodes, where=f"{directory}: --to")
         found = budget_chain(graph, _last_success(directory), to=to)
         if found is None:
             raise InputError(f"{directory}: every path to {to!r} has an edge that was never "
@@ -629,6 +631,15 @@ def evaluate_path(
     evaluation = evaluate_chain(env_factory(config), graph, chain, policies, partial=True,
                                 **_evaluation_settings(config, episodes, seed))
     return evaluation, chain
+
+
+def _check_run_env(config: RunConfig, directory: Path) -> None:
+    """Refuse a run whose ``run.json`` names an environment lgts does not have."""
+    from lgts.envs import ENV_IDS
+
+    if config.env not in ENV_IDS:
+        raise UnknownNameError("LgTS environment", config.env, ENV_IDS,
+                               where=f"{directory / RUN_FILE}: env")
 
 
 def _last_success(directory: Path) -> dict[Edge, float]:

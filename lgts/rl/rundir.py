@@ -268,6 +268,8 @@ def read_run(directory: str | os.PathLike[str]) -> tuple[RunConfig, SubgoalGraph
         if not isinstance(data.get("config"), dict):
             raise InputError("'config' must be a table of run settings")
         config = RunConfig.from_dict(data["config"])
+        if "graph" not in data:
+            raise InputError("no 'graph' (the run's sub-goal graph)")
         graph = SubgoalGraph.from_json(data["graph"], file="key 'graph'")  # reading names path
     return config, graph
 
@@ -318,6 +320,8 @@ def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:
 def _curve_row(row: dict[str, Any], where: str) -> None:
     """Convert the numbers of one ``curves.csv`` row in place; an error names ``where``."""
     with reading(where, "curves row"):
+        if None in row.values():  # a short row (a truncated file)
+            raise InputError("too few columns")
         for key in ("step", "interactions", "edge_interactions"):
             row[key] = int(row[key])
         for key in ("success_rate", "average_return", "q"):
@@ -325,8 +329,6 @@ def _curve_row(row: dict[str, Any], where: str) -> None:
         check_float("success_rate", row["success_rate"], low=0, high=1)  # not NaN or inf
         for key in ("average_return", "q"):
             check_float(key, row[key])
-        if row["src"] is None or row["dst"] is None:
-            raise InputError("too few columns")
 
 
 class RunSeeds(NamedTuple):

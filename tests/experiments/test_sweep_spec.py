@@ -173,3 +173,44 @@ def test_settings_keeps_the_named_settings_in_file_order(tmp_path):
         load_sweep(path, settings=["doorkey9"])
     with pytest.raises(InputError, match="--settings: settings repeat: doorkey7, doorkey7"):
         load_sweep(path, settings=["doorkey7", "doorkey7"])
+
+
+def test_an_override_of_an_approach_the_file_does_not_list(tmp_path):
+    path = write_sweep(tmp_path, extra="[overrides.tscl]\nbudget = 3\n")
+    with pytest.raises(InputError, match=re.escape(
+            "tiny.toml: [overrides.tscl]: approach 'tscl' is not in the file's approaches "
+            "(lgts, agts)")):
+        load_sweep(path)
+    # an approach the file lists but --approaches leaves out keeps its override
+    listed = write_sweep(tmp_path / "listed", extra="[overrides.agts]\nbudget = 3\n")
+    assert load_sweep(listed, approaches=["lgts"]).approaches == ("lgts",)
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ('llm = ["llm.json"]', 'llm = ["ORACLE"]',
+     "setting 'doorkey7': llm ORACLE: an LTLf spec, not an LLM answer (an llm.json)"),
+    ("oracle = ORACLE", 'oracle = "llm.json"',
+     "setting 'doorkey7': oracle llm.json: an LLM answer (a .json file), not an LTLf spec"),
+    ('llm = ["llm.json"]', 'llm = ["."]', "setting 'doorkey7': llm .: a folder, not a file"),
+    ("oracle = ORACLE", 'oracle = "."', "setting 'doorkey7': oracle .: a folder, not a file"),
+], ids=["llm-is-a-spec", "oracle-is-an-answer", "llm-folder", "oracle-folder"])
+def test_graph_files_of_the_wrong_kind(tmp_path, old, new, message):
+    path = write_sweep(tmp_path)
+    oracle = json.dumps(str(specs_dir() / "doorkey" / "oracle.ltlf"))
+    text = path.read_text().replace("oracle = " + oracle, "oracle = ORACLE")
+    path.write_text(text.replace(old, new.replace("ORACLE", oracle.strip('"')), 1)
+                    .replace("oracle = ORACLE", "oracle = " + oracle))
+    with pytest.raises(InputError, match=re.escape(message.replace("ORACLE", oracle.strip('"')))):
+        load_sweep(path)
+
+
+def test_an_oracle_no_job_reads_still_names_the_setting(tmp_path):
+    spec = tmp_path / "broken.ltlf"
+    spec.write_text("F(a &&& b)\n")
+    path = write_sweep(tmp_path, approaches=("lgts",))
+    oracle = json.dumps(str(specs_dir() / "doorkey" / "oracle.ltlf"))
+    path.write_text(path.read_text().replace(oracle, json.dumps(str(spec))))
+    sweep = load_sweep(path)
+    assert len(sweep.jobs()) == 2  # no job reads the oracle; the report does
+    with pytest.raises(InputError, match=re.escape(f"{path}: setting 'doorkey7': {spec}:1:")):
+        sweep.oracle_graphs()
