@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from lgts import cli as lgts_cli
+from lgts.errors import InputError
 from lgts.io import read_json
 from tests.experiments.sweep_helpers import write_sweep
 
@@ -61,7 +64,10 @@ def test_a_failed_job_is_recorded_and_the_sweep_goes_on(tmp_path, capsys):
     (["--ray-steps", "3"], "--ray-steps needs --ray"),
     (["--settings", "doorkey"], "--settings: unknown setting 'doorkey'; did you mean "
                                 "'doorkey7'?"),
-], ids=["approach", "seeds", "workers", "ray-steps", "settings"])
+    (["--approaches", ""], "--approaches: expected a comma-separated list, got ''"),
+    (["--settings", ""], "--settings: expected a comma-separated list, got ''"),
+], ids=["approach", "seeds", "workers", "ray-steps", "settings", "no-approaches",
+        "no-settings"])
 def test_bad_input(tmp_path, capsys, args, message):
     status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--dry-run", *args)
     assert status == 2
@@ -113,3 +119,95 @@ def test_bad_environment_and_changed_settings(tmp_path, capsys):
     (job / "notes.txt").write_text("mine")
     status, _, err = run(capsys, "experiment", path, "--out", out, "--dry-run")
     assert status == 2 and "holds something other than a run" in err
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda out: (out.mkdir(), (out / "notes.txt").write_text("mine")),
+     "o: not a sweep's folder (no sweep.json, and it holds notes.txt)"),
+    (lambda out: (out.mkdir(), (out / "run.json").write_text("{}")),
+     "o: not a sweep's folder (no sweep.json, and it holds run.json)"),
+    (lambda out: (out.mkdir(), (out / "sweep.json").write_text('{"format": "other/1"}')),
+     "o/sweep.json: not the sweep file of lgts experiment (format 'other/1')"),
+    (lambda out: (out.mkdir(), (out / "sweep.json").write_text("[]")),
+     "o/sweep.json: not the sweep file of lgts experiment (format 'list')"),
+    (lambda out: (out.mkdir(), (out / "sweep.json").write_text('{"form')),
+     "o/sweep.json:1:2: invalid JSON"),
+], ids=["files", "run-directory", "other-format", "not-an-object", "truncated"])
+def test_an_output_that_is_no_sweeps_folder(tmp_path, capsys, make, message):
+    out = tmp_path / "o"
+    make(out)
+    before = {p: p.read_bytes() for p in out.iterdir()}
+    for extra in (["--dry-run"], ["--workers", "1", "--no-progress"]):
+        status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--out", out, *extra)
+        assert status == 2 and len(err.splitlines()) == 1, err
+        assert message in err
+    assert {p: p.read_bytes() for p in out.iterdir()} == before  # nothing written
+
+
+def test_a_sweeps_folder_without_its_sweep_json_is_taken(tmp_path, capsys):
+    out = tmp_path / "o"
+    (out / "doorkey7").mkdir(parents=True)  # the setting's folder: sweep.json was removed
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--out", out, "--dry-run")
+    assert status == 0, err
+
+
+@pytest.mark.parametrize("flag", ["--out", "--tensorboard"])
+def test_a_folder_under_a_file(tmp_path, capsys, flag):
+    target = tmp_path / "results.txt"
+    target.write_text("mine")
+    args = ["--out", tmp_path / "o"] if flag == "--tensorboard" else []
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), flag, target / "x",
+                         *args, "--dry-run")
+    assert status == 2 and len(err.splitlines()) == 1, err
+    assert f"{target / 'x'}: not a folder ({flag} names" in err
+    assert f"it lies under the file {target})" in err
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), flag, target, *args,
+                         "--dry-run")
+    assert status == 2 and f"{target}: not a folder ({flag} names" in err
+    assert target.read_text() == "mine"
+
+
+@pytest.mark.parametrize("text", ["[1]", '{"config": 5}'], ids=["list", "config"])
+def test_a_jobs_run_file_that_is_no_run(tmp_path, capsys, text):
+    out = tmp_path / "out"
+    job = out / "doorkey7" / "lgts-llm-seed0"
+    job.mkdir(parents=True)
+    (job / "run.json").write_text(text)
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--out", out, "--dry-run")
+    assert status == 2 and "Traceback" not in err, err
+    assert f"{job / 'run.json'}: not a run file (a JSON object with a table 'config')" in err
+
+
+def test_an_override_or_a_graph_of_the_wrong_kind_is_refused_before_any_job(tmp_path, capsys):
+    path = write_sweep(tmp_path, extra="[overrides.lfs]\nbudget = 3\n")
+    status, _, err = run(capsys, "experiment", path, "--out", tmp_path / "o", "--workers", "1",
+                         "--no-progress")
+    assert status == 2 and "[overrides.lfs]: approach 'lfs' is not in the file's" in err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(("address", "message"), [
+    ("head-node", "--ray: expected auto or a cluster's address HOST:PORT (or ray://HOST:PORT), "
+                  "got 'head-node'"),
+    ("127.0.0.1:99999", "got '127.0.0.1:99999'"),
+    ("CLOSED", "no Ray cluster answers there (Connection refused); start one with ray start "
+               "--head, or use --ray auto"),
+], ids=["no-port", "port-range", "refused"])
+def test_a_bad_ray_address_fails_at_once(tmp_path, capsys, address, message):
+    import socket
+
+    from lgts.experiments.runners import check_ray_address
+
+    with socket.socket() as sock:  # a loopback port nothing listens on once it is closed
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    address = address.replace("CLOSED", f"127.0.0.1:{port}")
+    with pytest.raises(InputError, match=re.escape(message)):
+        check_ray_address(address)
+    pytest.importorskip("ray", reason="needs ray (the ray extra)")
+    out = tmp_path / "o"
+    status, _, err = run(capsys, "experiment", write_sweep(tmp_path), "--out", out, "--ray",
+                         address, "--no-progress")
+    assert status == 2 and len(err.splitlines()) == 1, err
+    assert message in err
+    assert not out.exists()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 
@@ -265,3 +266,50 @@ def test_evaluate_to_a_node_behind_an_untrained_edge_is_refused(run_lgts, tmp_pa
     status, _, err = run_lgts("evaluate", tmp_path / "run", "--path", " -> ".join(
         TRIVIAL[0] + [K2]))
     assert status == 2 and "missing policy of !Unlocked(Door) -> Holding(Key_2)" in err
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--to", "!Holdng(Key_1)"], "RUN: --to: unknown node '!Holdng(Key_1)'; did you mean "
+                                 "'!Holding(Key_1)'?"),
+    (["--path", f"{OUT} -> !Holdin(Key_1)"], "RUN: --path: unknown node '!Holdin(Key_1)'; did "
+                                             "you mean '!Holding(Key_1)'?"),
+], ids=["to", "path"])
+def test_evaluate_a_misspelt_node_names_the_run(run_lgts, finished_run, args, message):
+    status, _, err = run_lgts("evaluate", finished_run, "--episodes", 1, *args)
+    assert status == 2 and len(err.splitlines()) == 1, err
+    assert message.replace("RUN", str(finished_run)) in err
+
+
+@pytest.mark.parametrize(("file", "change", "message"), [
+    ("run.json", lambda r: r["config"].update(env="LgTS-DoorKy-v0"),
+     "run.json: env: unknown LgTS environment 'LgTS-DoorKy-v0'; did you mean "
+     "'LgTS-DoorKey-v0'?"),
+    ("run.json", lambda r: r.pop("graph"), "run.json: no 'graph' (the run's sub-goal graph)"),
+    ("result.json", lambda r: r.update(chain=3), "result.json: 'chain' must be a list of node "
+                                                  "names, got 3"),
+], ids=["env", "no-graph", "chain"])
+@pytest.mark.parametrize("to", [False, True], ids=["chain", "to"])
+def test_evaluate_a_damaged_run_names_the_file(run_lgts, finished_run, tmp_path, file, change,
+                                               message, to):
+    run = tmp_path / "run"
+    shutil.copytree(finished_run, run)
+    data = read_json(run / file)
+    change(data)
+    (run / file).write_text(json.dumps(data))
+    args = ["--to", TRIVIAL[0][-1]] if to else []
+    status, _, err = run_lgts("evaluate", run, "--episodes", 1, *args)
+    if to and file == "result.json":  # --to reads the curves, not the chain
+        assert status == 0, err
+        return
+    assert status == 2 and len(err.splitlines()) == 1 and "unexpected" not in err, err
+    assert f"{run / message}" in err
+
+
+def test_evaluate_writes_nothing_when_stats_json_is_damaged(run_lgts, finished_run, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(finished_run, run)
+    (run / "stats.json").write_text('{"wall_s": 1')
+    before = (run / "result.json").read_bytes()
+    status, _, err = run_lgts("evaluate", run, "--episodes", 1)
+    assert status == 2 and f"{run / 'stats.json'}:1:" in err, err
+    assert (run / "result.json").read_bytes() == before

@@ -250,9 +250,17 @@ def _edit_json(path, change):
      r"curves\.csv:2: damaged or hand-edited curves row \(ValueError"),
     (lambda d: (d / "curves.csv").write_bytes(b"\xff\xfe"),
      r"curves\.csv: not a UTF-8 text file"),
+    (lambda d: _edit_json(d / "run.json", lambda r: r["graph"].update(nodes=3)),
+     r"run\.json: key 'graph': not a sub-goal graph: a value of the wrong type"),
+    (lambda d: _edit_json(d / "run.json", lambda r: r["graph"]["edges"][0].pop("dst")),
+     r"run\.json: key 'graph': not a sub-goal graph: missing key 'dst'"),
+    (lambda d: (d / "curves.csv").write_text(
+        (d / "curves.csv").read_text().rstrip("\n").rsplit(",", 3)[0] + "\n"),
+     r"curves\.csv:2: too few columns"),
 ], ids=["result-list", "result-no-interactions", "result-rate-text", "result-converged-text",
         "stats-list", "stats-wall-text", "run-list", "run-env-int", "run-env-kwargs-list",
-        "curves-no-columns", "curves-text", "curves-binary"])
+        "curves-no-columns", "curves-text", "curves-binary", "run-graph-nodes",
+        "run-graph-edge", "curves-truncated"])
 def test_report_names_the_damaged_file(tmp_path, capsys, damage, message):
     run = fake_run(tmp_path / "runs" / "lgts-0", approach="lgts", seed=0, interactions=4000,
                    success=0.9, converged=True, graph=LLM, curves=[(1000, START, K2, 0.5)])
@@ -268,7 +276,20 @@ def test_report_names_the_damaged_file(tmp_path, capsys, damage, message):
     (lambda s: s["jobs"][0].pop("dir"), "job 'a': 'dir' must be a string"),
     (lambda s: s["jobs"][0].update(seed="0"), "job 'a': seed must be an integer >= 0, got '0'"),
     (lambda s: s.update(settings="x"), "'settings' must be a table of settings"),
-], ids=["jobs-text", "job-without-dir", "job-seed-text", "settings-list"])
+    (lambda s: s["jobs"][0].update(dir="../../elsewhere"),
+     "job 'a': 'dir' must be a folder inside the sweep's, got '../../elsewhere'"),
+    (lambda s: s.update(axis=3), "'axis' must be the axis' name, got 3"),
+    (lambda s: s["settings"]["s"].update(axis="x"),
+     "setting 's': axis must be a finite number, got 'x'"),
+    (lambda s: s["settings"]["s"].update(axis=True),
+     "setting 's': axis must be a finite number, got True"),
+    (lambda s: s["settings"]["s"].update(env=3), "setting 's': env must be a string, got 3"),
+    (lambda s: s["settings"]["s"].update(env_kwargs=3),
+     "setting 's': env_kwargs must be a table, got 3"),
+    (lambda s: s["settings"]["s"].update(oracle_graph={"nodes": 1}),
+     "setting 's': oracle_graph: not a sub-goal graph"),
+], ids=["jobs-text", "job-without-dir", "job-seed-text", "settings-list", "job-dir-outside",
+        "axis-name", "axis-text", "axis-bool", "env-int", "env-kwargs-int", "oracle-graph"])
 def test_report_names_a_damaged_sweep_json(tmp_path, capsys, change, message):
     sweep = {"format": "lgts.sweep/1", "settings": {"s": {"env": "LgTS-DoorKey-v0"}},
              "jobs": [{"id": "a", "dir": "s/a", "setting": "s", "approach": "lgts",
