@@ -268,7 +268,7 @@ def test_run_settings_hand_edited_to_bad_values_are_named(run_dir):
     ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
      "1,x,e,a,b,1,0.5,0.5,0.1\n", r"curves.csv:2: damaged or hand-edited curves row"),
     ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
-     "1,2,e\n", r"curves.csv:2: damaged"),
+     "1,2,e\n", r"curves.csv:2: too few columns"),
     ("\x00\xff", "not a UTF-8 text file"),
     ("step,interactions,edge,src,dst,edge_interactions,success_rate,average_return,q\n"
      "1,2,e,a,b,1,nan,0.5,0.1\n", r"curves.csv:2: success_rate must be a finite number in "
@@ -298,7 +298,7 @@ def test_plot_names_a_damaged_checkpoint(run_dir, tmp_path):
 
 @pytest.mark.parametrize("text,message", [
     ("[1]", "not a result"),
-    ('{"chain": 5}', "damaged or hand-edited result file"),
+    ('{"chain": 5}', "'chain' must be a list of node names, got 5"),
     ('{"chain": [1, 2]}', "'chain' must be a list of node names"),
 ], ids=["list", "chain-int", "chain-numbers"])
 def test_evaluate_names_a_damaged_result(run_dir, text, message):
