@@ -82,6 +82,7 @@ from lgts.rl.rundir import (
     env_factory,
     policy_file,
     read_run,
+    read_stats_for_update,
     refuse_lost_checkpoint,
     run_seeds,
 )
@@ -690,10 +691,7 @@ def evaluate_saved_run(
     if not isinstance(result, dict):
         raise DamagedRunFile(f"{result_path}: not a result (a JSON object), got "
                              f"{type(result).__name__}")
-    stats_path = directory / STATS_FILE
-    stats = read_json(stats_path) if write and stats_path.is_file() else {}
-    if not isinstance(stats, dict):
-        stats = {}  # a damaged stats.json is rewritten
+    stats = read_stats_for_update(directory) if write else {}
     k = episodes if episodes is not None else (run.config.eval_episodes or DEFAULT_EPISODES)
     evaluation = run.evaluate(k, seed=seed, deterministic=deterministic)
     result["success_rate"] = evaluation.success_rate
@@ -702,5 +700,5 @@ def evaluate_saved_run(
     if write:
         write_json(result_path, result)
         stats["evaluation"] = evaluation.to_dict()
-        write_json(stats_path, stats)
+        write_json(directory / STATS_FILE, stats)
     return evaluation, result

@@ -73,6 +73,7 @@ from lgts.rl.rundir import (
     policy_file,
     read_curves,
     read_run,
+    read_stats_for_update,
     refuse_lost_checkpoint,
     run_seeds,
 )
@@ -545,10 +546,7 @@ def evaluate_run(
             raise InputError(f"{result_path}: the chain's edge {edge_name(edge)} is not in the "
                              "run's graph")
     policies = _saved_policies(directory, config, graph, chain, deterministic)
-    stats_path = directory / STATS_FILE  # read before anything is written: an unreadable
-    stats = read_json(stats_path) if write and stats_path.is_file() else {}  # one stops it
-    if not isinstance(stats, dict):
-        stats = {}  # a damaged stats.json is rewritten
+    stats = read_stats_for_update(directory) if write else {}
     lock = acquire(directory) if write else None
     try:
         evaluation = evaluate_chain(env_factory(config), graph, chain, policies,
@@ -560,7 +558,7 @@ def evaluate_run(
         if write:
             write_json(result_path, result)
             stats["evaluation"] = evaluation.to_dict()
-            write_json(stats_path, stats)
+            write_json(directory / STATS_FILE, stats)
     finally:
         release(lock)
     return evaluation, result

@@ -296,6 +296,17 @@ def refuse_lost_checkpoint(directory: str | os.PathLike[str]) -> None:
                              + hint)
 
 
+def read_stats_for_update(directory: str | os.PathLike[str]) -> dict[str, Any]:
+    """A run's ``stats.json``, to be added to and written back (``{}`` if it is absent).
+
+    Read before an evaluation writes anything, so a file that cannot be read stops it
+    with nothing written; a readable one that is no JSON object is replaced.
+    """
+    path = Path(directory) / STATS_FILE
+    stats = read_json(path) if path.is_file() else {}
+    return stats if isinstance(stats, dict) else {}
+
+
 def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:
     """The rows of a run's ``curves.csv``, numbers converted."""
     path = Path(directory) / CURVES_FILE
