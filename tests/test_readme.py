@@ -58,6 +58,8 @@ def test_python_api_block_runs(monkeypatch):
 
 def _runnable(command: str) -> bool:
     words = command.split()
+    if words[1] == "report":  # on committed results: seconds, no training
+        return "-o" not in words and (ROOT / words[2]).is_dir()
     files = [w for w in words[2:] if not w.startswith("-") and "." in w]
     return (words[1] in {"dfa", "compare", "simulate"} and "-o" not in words
             and all((ROOT / f).is_file() for f in files))

@@ -23,7 +23,10 @@ def register(sub: Any) -> None:
             "For every setting of the runs under DIR: approach, interactions, success and "
             "spec success (mean ± SD over the trials), and the graph edit distance of "
             "the LLM graphs to the oracle graph; with -o, PNG figures of success against "
-            "interactions per approach (and against the sweep's axis, when it has one)."
+            "interactions per approach (and against the sweep's axis, when it has one). "
+            "With --edges, instead: one table per run of where its interactions went, "
+            "edge by edge (status, interactions, teacher steps, episodes, successes, "
+            "last and best training success, where it was learned)."
         ),
         epilog="Exit status: 0 done, 2 bad input (no runs under DIR, too).",
     )
@@ -31,6 +34,10 @@ def register(sub: Any) -> None:
     p.add_argument("-o", "--output", metavar="OUT", default=None,
                    help="write OUT/report.{md,csv,tex} and the figures OUT/*.png "
                         "(default: print the table only)")
+    p.add_argument("--edges", action="store_true",
+                   help="the per-edge table of every run instead of the paper's table "
+                        "(with -o: OUT/edges.{md,csv,tex}, no figures); DIR may be one run's "
+                        "folder")
     p.add_argument("--format", choices=tuple(SUFFIX), default="md",
                    help="md (default: Markdown that renders on a code host), csv or latex "
                         "(booktabs)")
@@ -52,8 +59,10 @@ def _run(args: argparse.Namespace) -> int:
         raise OutputError(f"{args.output}: not a folder (-o names the folder that gets "
                           "report.md and the figures)")
     collection = collect(args.dir)
-    summaries = summarise(collection, ged_timeout=args.ged_timeout)
     title = f"lgts report {args.dir}"
+    if args.edges:
+        return _edges(collection, args, title)
+    summaries = summarise(collection, ged_timeout=args.ged_timeout)
     if args.output is None:
         write_output(render(summaries, args.format, title=title), None)
         return 0
@@ -79,3 +88,20 @@ def _run(args: argparse.Namespace) -> int:
     print(f"wrote {', '.join(str(out / n) for n in names)}")
     return 0
 
+
+
+def _edges(collection: Any, args: argparse.Namespace, title: str) -> int:
+    """``--edges``: the per-edge table of every run, printed or written to OUT/edges.*."""
+    from lgts.cli._common import write_output
+    from lgts.experiments.edges import edge_table, render_edges
+
+    text = render_edges(edge_table(collection), args.format, title=f"{title} --edges")
+    if args.output is None:
+        write_output(text, None)
+        return 0
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"edges.{SUFFIX[args.format]}"
+    write_output(text, str(path))
+    print(f"wrote {path}")
+    return 0

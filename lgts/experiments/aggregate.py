@@ -56,7 +56,8 @@ class Run:
         result: ``result.json``.
         stats: ``stats.json`` (empty when absent).
         graph: the graph's JSON (from ``run.json``), when known.
-        curves: the rows of ``curves.csv`` (empty when absent).
+        curves: the rows of ``curves.csv`` (empty when absent): interactions, src,
+            dst, success_rate and edge_interactions of each teacher step.
     """
 
     directory: Path
@@ -511,7 +512,8 @@ def _curves(directory: Path) -> list[dict[str, Any]]:
     if not (directory / CURVES_FILE).is_file():
         return []
     return [{"interactions": row["interactions"], "src": row["src"], "dst": row["dst"],
-             "success_rate": row["success_rate"]} for row in read_curves(directory)]
+             "success_rate": row["success_rate"], "edge_interactions": row["edge_interactions"]}
+            for row in read_curves(directory)]
 
 
 def _graph_edges(run: Run) -> tuple[list[tuple[str, str]], str, str]:
