@@ -13,8 +13,9 @@ that :func:`lgts.experiments.aggregate.collect` finds, :func:`edge_table` gives 
   goal;
 
 with the teacher steps spent on each (rows of ``curves.csv``, and their share of the
-run's), its training episodes and successes (``stats.json``'s ``edges``, or its
-``tasks`` for a single-policy run's sub-tasks), and its last and best
+run's), its training episodes and successes and the chains run to bring its episodes to
+its source (``stats.json``'s ``edges``, or its ``tasks`` for a single-policy run's
+sub-tasks), and its last and best
 training success rate (``curves.csv``). :func:`render_edges` writes the rows as
 Markdown, CSV or LaTeX (booktabs), one table per run.
 
@@ -54,7 +55,7 @@ STATUSES = ("learned", "discarded", "active", "inactive")
 #: The status of a task that only ``curves.csv`` names.
 TRAINED = "trained"
 HEADER = ("edge", "status", "interactions", "teacher steps", "episodes", "successes",
-          "last success", "best success", "learned at")
+          "chains (failed)", "last success", "best success", "learned at")
 
 
 @dataclass(frozen=True)
@@ -72,6 +73,9 @@ class EdgeRow:
         step_share: ``teacher_steps`` over all the run's teacher steps (None: no steps).
         episodes: training episodes on it (``stats.json``; None when not recorded).
         successes: those that reached its target.
+        chain_attempts: chains of learned policies run to bring an episode to the edge's
+            source (``stats.json``; None when not recorded).
+        chain_failures: those that did not get there.
         last_success: its success rate at its last teacher step (None: never trained).
         peak_success: its best success rate at any teacher step.
         learned_at: the run's interactions when it was learned (None: not learned).
@@ -86,6 +90,8 @@ class EdgeRow:
     step_share: float | None
     episodes: int | None
     successes: int | None
+    chain_attempts: int | None
+    chain_failures: int | None
     last_success: float | None
     peak_success: float | None
     learned_at: int | None
@@ -161,7 +167,7 @@ def edge_rows(run: Run) -> list[EdgeRow]:
 
 
 def _row(key: tuple[str, str], status: str, interactions: int, steps: Sequence[dict[str, Any]],
-         total: int, spent: int, counts: tuple[int, int] | None,
+         total: int, spent: int, counts: tuple[int, ...] | None,
          learned_at: int | None) -> EdgeRow:
     rates = [float(s["success_rate"]) for s in steps]
     return EdgeRow(
@@ -170,6 +176,8 @@ def _row(key: tuple[str, str], status: str, interactions: int, steps: Sequence[d
         teacher_steps=len(steps), step_share=len(steps) / total if total else None,
         episodes=None if counts is None else counts[0],
         successes=None if counts is None else counts[1],
+        chain_attempts=None if counts is None or len(counts) < 4 else counts[2],
+        chain_failures=None if counts is None or len(counts) < 4 else counts[3],
         last_success=rates[-1] if rates else None, peak_success=max(rates) if rates else None,
         learned_at=learned_at)
 
@@ -197,8 +205,11 @@ def _result_edges(run: Run) -> list[dict[str, Any]]:
     return edges
 
 
-def _episodes(run: Run) -> dict[tuple[str, str], tuple[int, int]]:
-    """Edge -> (episodes, successes) from ``stats.json``, checked (an error names the file)."""
+def _episodes(run: Run) -> dict[tuple[str, str], tuple[int, ...]]:
+    """Edge -> (episodes, successes, chain attempts, chain failures) from ``stats.json``.
+
+    The chain counts are left out where the file has none. An error names the file.
+    """
     edges = run.stats.get("edges") or []
     out = {}
     with reading(run.directory / STATS_FILE, "stats file"):
@@ -212,7 +223,13 @@ def _episodes(run: Run) -> dict[tuple[str, str], tuple[int, int]]:
             episodes = check_int(f"{where}: episodes", edge.get("episodes"), low=0)
             successes = check_int(f"{where}: successes", edge.get("successes"), low=0,
                                   high=episodes)
-            out[(edge["src"], edge["dst"])] = (episodes, successes)
+            counts: tuple[int, ...] = (episodes, successes)
+            if edge.get("chain_attempts") is not None:
+                attempts = check_int(f"{where}: chain_attempts", edge["chain_attempts"], low=0)
+                failures = check_int(f"{where}: chain_failures", edge.get("chain_failures"),
+                                     low=0, high=attempts)
+                counts += (attempts, failures)
+            out[(edge["src"], edge["dst"])] = counts
     return out
 
 
@@ -271,9 +288,11 @@ def render_edges(table: Sequence[SettingEdges], fmt: str, *, title: str = "") ->
 
 
 def _cells(row: EdgeRow) -> list[str]:
+    chains = "–" if row.chain_attempts is None else \
+        f"{row.chain_attempts:,} ({_count(row.chain_failures)})"
     return [row.status, f"{row.interactions:,}{_share(row.interaction_share)}",
             f"{row.teacher_steps:,}{_share(row.step_share)}",
-            _count(row.episodes), _count(row.successes), _rate(row.last_success),
+            _count(row.episodes), _count(row.successes), chains, _rate(row.last_success),
             _rate(row.peak_success), _count(row.learned_at)]
 
 
@@ -285,7 +304,7 @@ def _markdown(table: Sequence[SettingEdges], title: str) -> str:
             lines += ["No finished run.", ""]
         for entry in setting.runs:
             lines += [f"### {_heading(entry)}", "", "| " + " | ".join(HEADER) + " |",
-                      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+                      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
             for row in entry.rows:
                 name = row.name.replace("|", "\\|")
                 lines.append("| " + " | ".join([f"`{name}`", *_cells(row)]) + " |")
@@ -299,7 +318,8 @@ def _csv(table: Sequence[SettingEdges]) -> str:
     writer.writerow(["setting", "run", "approach", "graph", "seed", "converged",
                      "run_interactions", "src", "dst", "status", "interactions",
                      "interaction_share", "teacher_steps", "step_share", "episodes",
-                     "successes", "last_success", "peak_success", "learned_at"])
+                     "successes", "chain_attempts", "chain_failures", "last_success",
+                     "peak_success", "learned_at"])
     for setting in table:
         for entry in setting.runs:
             run = entry.run
@@ -310,6 +330,7 @@ def _csv(table: Sequence[SettingEdges]) -> str:
                     row.src, row.dst, row.status, row.interactions,
                     _plain(row.interaction_share), row.teacher_steps,
                     _plain(row.step_share), _plain(row.episodes), _plain(row.successes),
+                    _plain(row.chain_attempts), _plain(row.chain_failures),
                     _plain(row.last_success), _plain(row.peak_success), _plain(row.learned_at),
                 ])
     return buffer.getvalue()
@@ -326,7 +347,7 @@ def _latex(table: Sequence[SettingEdges], title: str) -> str:
                 "\\begin{table}[t]",
                 "\\centering",
                 f"\\caption{{{tex_escape(setting.setting)}: {tex_escape(_heading(entry))}}}",
-                "\\begin{tabular}{llrrrrrrr}",
+                "\\begin{tabular}{llrrrrrrrr}",
                 "\\toprule",
                 " & ".join(h.capitalize() for h in HEADER) + " \\\\",
                 "\\midrule",

@@ -41,9 +41,11 @@ def _lgts_run(directory: Path) -> Path:
     ]
     (run / "result.json").write_text(json.dumps(result))
     stats = {"wall_s": 3.0, "edges": [
-        {"src": START, "dst": K2, "episodes": 40, "successes": 30},
+        {"src": START, "dst": K2, "episodes": 40, "successes": 30, "chain_attempts": 0,
+         "chain_failures": 0},
         {"src": START, "dst": K1, "episodes": 8, "successes": 0},
-        {"src": K2, "dst": DOOR, "episodes": 20, "successes": 10},
+        {"src": K2, "dst": DOOR, "episodes": 20, "successes": 10, "chain_attempts": 25,
+         "chain_failures": 5},
     ]}
     (run / "stats.json").write_text(json.dumps(stats))
     # fake_run writes each row's edge interactions as the run's; make them the edge's own
@@ -88,7 +90,9 @@ def test_an_edge_chain_run_has_one_row_per_graph_edge(tmp_path):
     door = rows[(K2, DOOR)]
     assert (door.status, door.last_success, door.peak_success, door.learned_at) == \
         ("active", 0.4, 0.6, None)
+    assert (door.chain_attempts, door.chain_failures) == (25, 5)
     assert rows[(START, K1)].status == "discarded"
+    assert rows[(START, K1)].chain_attempts is None  # not recorded
     goal = rows[(DOOR, GOAL)]
     assert (goal.teacher_steps, goal.episodes, goal.last_success) == (0, None, None)
 
@@ -117,9 +121,10 @@ def test_the_three_formats(tmp_path):
     table = edge_table(collect(tmp_path))
     md = render_edges(table, "md", title="t")
     assert "### lgts seed 3 (lgts-3): 5,000 interactions, budget spent, 5 teacher steps" in md
-    assert (f"| `{START} -> {K2}` | learned | 2,000 (40%) | 2 (40%) | 40 | 30 | 0.95 | 0.95 "
-            "| 2,000 |") in md
-    assert f"| `{DOOR} -> {GOAL}` | inactive | 0 (0%) | 0 (0%) | – | – | – | – | – |" in md
+    assert (f"| `{START} -> {K2}` | learned | 2,000 (40%) | 2 (40%) | 40 | 30 | 0 (0) | 0.95 "
+            "| 0.95 | 2,000 |") in md
+    assert f"| `{K2} -> {DOOR}` | active | 2,000 (40%) | 2 (40%) | 20 | 10 | 25 (5) |" in md
+    assert f"| `{DOOR} -> {GOAL}` | inactive | 0 (0%) | 0 (0%) | – | – | – | – | – | – |" in md
     rows = list(csv.DictReader(io.StringIO(render_edges(table, "csv"))))
     assert len(rows) == 4
     assert {k: rows[0][k] for k in ("run", "approach", "seed", "status", "interactions",
@@ -128,6 +133,7 @@ def test_the_three_formats(tmp_path):
          "interactions": "2000", "interaction_share": "0.4", "episodes": "40",
          "learned_at": "2000"}
     assert rows[3]["last_success"] == "" and rows[3]["episodes"] == ""
+    assert (rows[2]["chain_attempts"], rows[2]["chain_failures"]) == ("25", "5")
     tex = render_edges(table, "latex")
     assert "\\toprule" in tex and "\\bottomrule" in tex
     assert "At(OutsideRoom) -$>$ Holding(Key\\_2) & learned & 2,000 (40\\%)" in tex
@@ -162,12 +168,15 @@ def _edit(path: Path, change) -> None:
      r"result\.json: edges\[0\]: 'dst' must be a node name, got None"),
     (lambda d: _edit(d / "stats.json", lambda s: s["edges"][0].update(successes=41)),
      r"stats\.json: edges\[0\]: successes must be an integer in \[0, 40\], got 41"),
+    (lambda d: _edit(d / "stats.json", lambda s: s["edges"][2].update(chain_failures=26)),
+     r"stats\.json: edges\[2\]: chain_failures must be an integer in \[0, 25\], got 26"),
     (lambda d: _edit(d / "stats.json", lambda s: s.update(edges=[3])),
      r"stats\.json: edges\[0\] must be an edge"),
     (lambda d: _edit(d / "stats.json", lambda s: s.update(tasks=[{"task": 1}])),
      r"stats\.json: tasks\[0\] must be a task"),
 ], ids=["edges-table", "status-unknown", "interactions-negative", "edge-without-dst",
-        "successes-above-episodes", "stats-edge-number", "stats-task-name"])
+        "successes-above-episodes", "chain-failures-above-attempts", "stats-edge-number",
+        "stats-task-name"])
 def test_a_damaged_run_file_is_named(tmp_path, capsys, damage, message):
     run = _lgts_run(tmp_path / "lgts-3")
     damage(run)
