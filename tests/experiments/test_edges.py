@@ -217,3 +217,17 @@ def test_the_shipped_q2_runs_give_the_apple_edge_its_share():
         rows = _shipped("q2_distractors", f"doorkey_distractors/lgts-llm-seed{seed}")
         shares.append(rows[(START, "Holding(Apple)")].interaction_share)
     assert round(min(shares), 2) == 0.63 and round(max(shares), 2) == 0.86
+
+
+def test_edges_import_no_torch(tmp_path):
+    import subprocess
+    import sys
+
+    run = _lgts_run(tmp_path / "lgts-3")
+    code = ("import sys; from lgts.cli import main;"
+            f"assert main(['report', {str(run)!r}, '--edges', '--format', 'latex']) == 0;"
+            "bad = [m for m in ('torch', 'stable_baselines3') if m in sys.modules];"
+            "assert not bad, bad")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
