@@ -15,9 +15,9 @@ that :func:`lgts.experiments.aggregate.collect` finds, :func:`edge_table` gives 
 with the teacher steps spent on each (rows of ``curves.csv``, and their share of the
 run's), its training episodes and successes and the chains run to bring its episodes to
 its source (``stats.json``'s ``edges``, or its ``tasks`` for a single-policy run's
-sub-tasks), and its last and best
-training success rate (``curves.csv``). :func:`render_edges` writes the rows as
-Markdown, CSV or LaTeX (booktabs), one table per run.
+sub-tasks), and its last and best training success rate (``curves.csv``).
+:func:`render_edges` writes the rows as Markdown, CSV or LaTeX (booktabs), one table per
+run.
 
 Examples:
     >>> rows = [{"interactions": 100, "src": "s", "dst": "k", "success_rate": 0.5,
@@ -41,7 +41,7 @@ import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from lgts.errors import InputError
 from lgts.experiments.aggregate import Collection, Run
@@ -56,6 +56,15 @@ STATUSES = ("learned", "discarded", "active", "inactive")
 TRAINED = "trained"
 HEADER = ("edge", "status", "interactions", "teacher steps", "episodes", "successes",
           "chains (failed)", "last success", "best success", "learned at")
+
+
+class _Counts(NamedTuple):
+    """An edge's or a task's episode counts in ``stats.json``."""
+
+    episodes: int
+    successes: int
+    chain_attempts: int | None = None
+    chain_failures: int | None = None
 
 
 @dataclass(frozen=True)
@@ -167,17 +176,16 @@ def edge_rows(run: Run) -> list[EdgeRow]:
 
 
 def _row(key: tuple[str, str], status: str, interactions: int, steps: Sequence[dict[str, Any]],
-         total: int, spent: int, counts: tuple[int, ...] | None,
-         learned_at: int | None) -> EdgeRow:
+         total: int, spent: int, counts: _Counts | None, learned_at: int | None) -> EdgeRow:
     rates = [float(s["success_rate"]) for s in steps]
     return EdgeRow(
         src=key[0], dst=key[1], status=status, interactions=interactions,
         interaction_share=interactions / spent if spent else None,
         teacher_steps=len(steps), step_share=len(steps) / total if total else None,
-        episodes=None if counts is None else counts[0],
-        successes=None if counts is None else counts[1],
-        chain_attempts=None if counts is None or len(counts) < 4 else counts[2],
-        chain_failures=None if counts is None or len(counts) < 4 else counts[3],
+        episodes=None if counts is None else counts.episodes,
+        successes=None if counts is None else counts.successes,
+        chain_attempts=None if counts is None else counts.chain_attempts,
+        chain_failures=None if counts is None else counts.chain_failures,
         last_success=rates[-1] if rates else None, peak_success=max(rates) if rates else None,
         learned_at=learned_at)
 
@@ -205,11 +213,8 @@ def _result_edges(run: Run) -> list[dict[str, Any]]:
     return edges
 
 
-def _episodes(run: Run) -> dict[tuple[str, str], tuple[int, ...]]:
-    """Edge -> (episodes, successes, chain attempts, chain failures) from ``stats.json``.
-
-    The chain counts are left out where the file has none. An error names the file.
-    """
+def _episodes(run: Run) -> dict[tuple[str, str], _Counts]:
+    """Edge -> its episode and chain counts in ``stats.json`` (an error names the file)."""
     edges = run.stats.get("edges") or []
     out = {}
     with reading(run.directory / STATS_FILE, "stats file"):
@@ -223,17 +228,17 @@ def _episodes(run: Run) -> dict[tuple[str, str], tuple[int, ...]]:
             episodes = check_int(f"{where}: episodes", edge.get("episodes"), low=0)
             successes = check_int(f"{where}: successes", edge.get("successes"), low=0,
                                   high=episodes)
-            counts: tuple[int, ...] = (episodes, successes)
+            counts = _Counts(episodes, successes)
             if edge.get("chain_attempts") is not None:
                 attempts = check_int(f"{where}: chain_attempts", edge["chain_attempts"], low=0)
                 failures = check_int(f"{where}: chain_failures", edge.get("chain_failures"),
                                      low=0, high=attempts)
-                counts += (attempts, failures)
+                counts = _Counts(episodes, successes, attempts, failures)
             out[(edge["src"], edge["dst"])] = counts
     return out
 
 
-def _tasks(run: Run) -> dict[str, tuple[int, int]]:
+def _tasks(run: Run) -> dict[str, _Counts]:
     """Task name -> (episodes, successes) from a single-policy run's ``stats.json``."""
     tasks = run.stats.get("tasks") or []
     out = {}
@@ -247,7 +252,7 @@ def _tasks(run: Run) -> dict[str, tuple[int, int]]:
             episodes = check_int(f"{where}: episodes", task.get("episodes"), low=0)
             successes = check_int(f"{where}: successes", task.get("successes"), low=0,
                                   high=episodes)
-            out[task["task"]] = (episodes, successes)
+            out[task["task"]] = _Counts(episodes, successes)
     return out
 
 
