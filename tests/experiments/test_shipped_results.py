@@ -6,7 +6,8 @@ tests run every such command's aggregation again and compare its Markdown with t
 committed ``report.md``, so a run added to (or removed from) experiments/results/ without
 regenerating the report it feeds fails here, and so does a report edited by hand. The
 hand-written tables of docs/results.md are checked against the report they stand under,
-and the grid-size section's per-run tables against the result files of their runs.
+the grid-size section's per-run tables against the result files of their runs, and Q4's
+per-run table of where LgTS and AgTS stall against the runs' edges (``lgts report --edges``).
 """
 
 from __future__ import annotations
@@ -92,8 +93,10 @@ def _doc_tables() -> list[tuple[str, int, dict[str, str]]]:
             out = None
         if command:
             out = command.group(2)
-        if line.startswith("| approach |"):
+        if line.startswith("| approach |"):  # a table of the report's columns
             header = _cells(line)
+            if not any(h.startswith("interactions") for h in header) or "success" not in header:
+                header = None
         elif not line.startswith("|"):
             header = None
         elif header and out and not line.startswith("| ---"):
@@ -208,3 +211,45 @@ def test_the_single_seed_size_table_quotes_its_runs():
         assert row["wall-clock"].startswith(f"{stats['wall_s']:,.0f} s"), where
         checked += 1
     assert checked >= 6
+
+
+def _thousands(n: int) -> str:
+    return f"{round(n / 1000)}k"
+
+
+def test_the_q4_stall_table_quotes_its_runs():
+    """Q4's per-run table of LgTS and AgTS: the four learned edges' interactions, the edge
+    each run stalled on (its active edge with the most interactions), what that edge
+    took, its last training success, and its siblings' most: `lgts report --edges`."""
+    from lgts.experiments.aggregate import _read_run
+    from lgts.experiments.edges import edge_rows
+
+    section = _section("Q4: search and rescue")
+    header_at = next(i for i, (_, line) in enumerate(section)
+                     if line.startswith("| approach | seed | Key |"))
+    header = _cells(section[header_at][1])
+    targets = {"Key": "Holding(Key)", "Door": "Unlocked(Door)",
+               "Extinguisher": "Holding(Extinguisher)", "Fire": "Extinguished(Fire)"}
+    checked = 0
+    for number, line in section[header_at + 2:]:
+        if not line.startswith("|"):
+            break
+        row = dict(zip(header, _cells(line)))
+        approach = APPROACH_NAMES[row["approach"]]
+        graph = "llm" if approach == "lgts" else "oracle"
+        folder = (ROOT / "experiments/results/q4_search_rescue/search_rescue"
+                  / f"{approach}-{graph}-seed{row['seed']}")
+        where = f"docs/results.md:{number} ({approach}, seed {row['seed']})"
+        result = _result(folder)
+        edges = edge_rows(_read_run(folder, "q4", approach, graph, graph, result["seed"]))
+        learned = {r.dst: r for r in edges if r.status == "learned"}
+        for column, node in targets.items():
+            assert row[column] == _thousands(learned[node].interactions), f"{where}: {column}"
+        stuck = max((r for r in edges if r.status == "active"), key=lambda r: r.interactions)
+        assert row["stalled on `Extinguished(Fire)`"] == f"`-> {stuck.dst}`", where
+        assert row["its interactions"] == f"{stuck.interactions / 1e6:.2f}M", where
+        assert row["its last success"] == f"{stuck.last_success:.2f}", where
+        siblings = max(r.interactions for r in edges if r.src == stuck.src and r is not stuck)
+        assert row["a sibling's most"] == _thousands(siblings), where
+        checked += 1
+    assert checked >= 10
