@@ -225,21 +225,12 @@ def _episodes(run: Run) -> dict[tuple[str, str], _Counts]:
             if not isinstance(edge, dict) or not isinstance(edge.get("src"), str) \
                     or not isinstance(edge.get("dst"), str):
                 raise InputError(f"{where} must be an edge (an object with 'src' and 'dst')")
-            episodes = check_int(f"{where}: episodes", edge.get("episodes"), low=0)
-            successes = check_int(f"{where}: successes", edge.get("successes"), low=0,
-                                  high=episodes)
-            counts = _Counts(episodes, successes)
-            if edge.get("chain_attempts") is not None:
-                attempts = check_int(f"{where}: chain_attempts", edge["chain_attempts"], low=0)
-                failures = check_int(f"{where}: chain_failures", edge.get("chain_failures"),
-                                     low=0, high=attempts)
-                counts = _Counts(episodes, successes, attempts, failures)
-            out[(edge["src"], edge["dst"])] = counts
+            out[(edge["src"], edge["dst"])] = _counts(edge, where)
     return out
 
 
 def _tasks(run: Run) -> dict[str, _Counts]:
-    """Task name -> (episodes, successes) from a single-policy run's ``stats.json``."""
+    """Task name -> its episode counts in a single-policy run's ``stats.json``."""
     tasks = run.stats.get("tasks") or []
     out = {}
     with reading(run.directory / STATS_FILE, "stats file"):
@@ -249,11 +240,20 @@ def _tasks(run: Run) -> dict[str, _Counts]:
             where = f"tasks[{i}]"
             if not isinstance(task, dict) or not isinstance(task.get("task"), str):
                 raise InputError(f"{where} must be a task (an object with a name 'task')")
-            episodes = check_int(f"{where}: episodes", task.get("episodes"), low=0)
-            successes = check_int(f"{where}: successes", task.get("successes"), low=0,
-                                  high=episodes)
-            out[task["task"]] = _Counts(episodes, successes)
+            out[task["task"]] = _counts(task, where)
     return out
+
+
+def _counts(entry: dict[str, Any], where: str) -> _Counts:
+    """The checked episode counts of one edge or task of ``stats.json``."""
+    episodes = check_int(f"{where}: episodes", entry.get("episodes"), low=0)
+    successes = check_int(f"{where}: successes", entry.get("successes"), low=0, high=episodes)
+    if entry.get("chain_attempts") is None:
+        return _Counts(episodes, successes)
+    attempts = check_int(f"{where}: chain_attempts", entry["chain_attempts"], low=0)
+    failures = check_int(f"{where}: chain_failures", entry.get("chain_failures"), low=0,
+                         high=attempts)
+    return _Counts(episodes, successes, attempts, failures)
 
 
 def _relative(directory: Path, root: Path) -> str:
