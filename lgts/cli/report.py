@@ -57,7 +57,7 @@ def _run(args: argparse.Namespace) -> int:
         from lgts.errors import OutputError
 
         raise OutputError(f"{args.output}: not a folder (-o names the folder that gets "
-                          "report.md and the figures)")
+                          "report.md and the figures, or edges.md)")
     collection = collect(args.dir)
     title = f"lgts report {args.dir}"
     if args.edges:
@@ -87,7 +87,6 @@ def _run(args: argparse.Namespace) -> int:
     names = [report.name] + [f for files in figures.values() for f in files]
     print(f"wrote {', '.join(str(out / n) for n in names)}")
     return 0
-
 
 
 def _edges(collection: Any, args: argparse.Namespace, title: str) -> int:
