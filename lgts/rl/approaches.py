@@ -79,6 +79,8 @@ from lgts.rl.rundir import (
     STATE_FILE,
     STATS_FILE,
     RunConfig,
+    add_platform,
+    checked_platforms,
     env_factory,
     policy_file,
     read_run,
@@ -228,6 +230,7 @@ class PolicyRun:
         self.converged_at: int | None = None
         self.wall_s = 0.0
         self.sessions = 0
+        self.platforms: list[dict[str, Any]] = []
         self._saved: tuple[int, str, str] | None = None
         self._running_since: float | None = None
         self.tensorboard = None if tensorboard is None else Path(tensorboard)
@@ -264,6 +267,7 @@ class PolicyRun:
         config = resolve_full_horizon(config)
         run = cls(directory, config, graph, tensorboard=tensorboard)
         run.sessions = 1
+        run.platforms = add_platform([])
         directory.mkdir(parents=True, exist_ok=True)
         write_json(directory / RUN_FILE, run_file(config, graph))
         return run
@@ -287,6 +291,7 @@ class PolicyRun:
                                  f"(format {state.get('format')!r})")
             run.load_state_dict(state)
         run.sessions += 1
+        run.platforms = add_platform(run.platforms)
         return run
 
     def _tasks(self) -> list[Task]:
@@ -482,6 +487,7 @@ class PolicyRun:
             "rng": global_rng_state(),
             "wall_s": self.elapsed(),
             "sessions": self.sessions,
+            "platforms": self.platforms,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -515,6 +521,7 @@ class PolicyRun:
         set_global_rng_state(state["rng"])
         self.wall_s = float(state.get("wall_s", 0.0))
         self.sessions = int(state.get("sessions", 0))
+        self.platforms = checked_platforms(state.get("platforms"))
         self._saved = (self.steps, state["model"], state["envs"])
 
     def checkpoint(self) -> None:
@@ -598,6 +605,7 @@ class PolicyRun:
         write_json(self.directory / STATS_FILE, {
             "wall_s": wall,
             "sessions": self.sessions,
+            "platforms": self.platforms,
             "interactions": result.interactions,
             "interactions_per_s": result.interactions / max(wall, 1e-9),
             "teacher_steps": result.steps,

@@ -67,7 +67,9 @@ from lgts.rl.rundir import (
     STATE_FILE,
     STATS_FILE,
     RunConfig,
+    add_platform,
     check_graph_kind,
+    checked_platforms,
     env_factory,
     load_graph,
     policy_file,
@@ -160,6 +162,7 @@ class TrainingRun:
         self.teacher: Teacher | None = None
         self.wall_s = 0.0
         self.sessions = 0
+        self.platforms: list[dict[str, Any]] = []
         self._running_since: float | None = None
 
     # -- building --------------------------------------------------------------------
@@ -182,6 +185,7 @@ class TrainingRun:
         run = cls(directory, config, graph, tensorboard=tensorboard)
         run._check_atoms()
         run.sessions = 1
+        run.platforms = add_platform([])
         run.teacher = run._new_teacher()
         directory.mkdir(parents=True, exist_ok=True)
         write_json(directory / RUN_FILE, run_file(config, graph))
@@ -218,9 +222,11 @@ class TrainingRun:
                                                  callbacks=[run.student.observe])
                 run.wall_s = float(state.get("wall_s", 0.0))
                 run.sessions = int(state.get("sessions", 0))
+                run.platforms = checked_platforms(state.get("platforms"))
         else:  # killed before its first checkpoint: start over
             run.teacher = run._new_teacher()
         run.sessions += 1
+        run.platforms = add_platform(run.platforms)
         return run
 
     # -- running ---------------------------------------------------------------------
@@ -285,6 +291,7 @@ class TrainingRun:
             "teacher": teacher_state,
             "wall_s": self.elapsed(),
             "sessions": self.sessions,
+            "platforms": self.platforms,
             "run": self._settings_record(),
         })
         keep = self.student.checkpoint_files(teacher_state["student"]) | {STATE_FILE}
@@ -335,6 +342,7 @@ class TrainingRun:
         write_json(self.directory / STATS_FILE, {
             "wall_s": wall,
             "sessions": self.sessions,
+            "platforms": self.platforms,
             "interactions": result.interactions,
             "interactions_per_s": result.interactions / max(wall, 1e-9),
             "teacher_steps": result.steps,

@@ -382,3 +382,62 @@ def _slug(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_") or "node"
 
 
+
+
+def platform_record() -> dict[str, Any]:
+    """Where a session of a run ran: what decides its floating-point results.
+
+    The same seed gives the same run on one machine; on a CPU with another instruction
+    set torch picks other kernels (``torch.backends.cpu.get_cpu_capability()``: AVX2,
+    AVX512, ...), the results differ in their last bits and a run drifts apart after a
+    few thousand interactions. ``stats.json`` keeps this record of every session
+    (``platforms``) so two runs that disagree can be told apart.
+    """
+    import platform
+    import sys
+
+    import gymnasium
+    import stable_baselines3
+    import torch
+
+    record: dict[str, Any] = {
+        "machine": platform.machine(), "system": platform.system(),
+        "cpu": _cpu_model() or platform.processor() or "unknown",
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "python": sys.version.split()[0], "torch": torch.__version__,
+        "numpy": np.__version__, "stable_baselines3": stable_baselines3.__version__,
+        "gymnasium": gymnasium.__version__,
+    }
+    return record
+
+
+def _cpu_model() -> str | None:
+    """The CPU's model name from ``/proc/cpuinfo`` (Linux), or None."""
+    try:
+        text = Path("/proc/cpuinfo").read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return None
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() in ("model name", "Processor", "cpu model") and value.strip():
+            return value.strip()
+    return None
+
+
+def add_platform(platforms: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """``platforms`` (of the sessions so far) with this session's, unless it is the last's."""
+    here = platform_record()
+    return list(platforms) if platforms and platforms[-1] == here else [*platforms, here]
+
+
+def checked_platforms(value: Any) -> list[dict[str, Any]]:
+    """A checkpoint's ``platforms`` (absent in older checkpoints: none).
+
+    Raises:
+        InputError: not a list of records.
+    """
+    if value is None:
+        return []
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise InputError(f"'platforms' must be a list of platform records, got {value!r:.80}")
+    return list(value)

@@ -100,6 +100,23 @@ def test_every_approach_runs_and_resumes_to_the_same_result(approach, tmp_path):
     assert read_json(tmp_path / "parts" / "stats.json")["sessions"] == 2
 
 
+def test_a_single_policy_run_records_each_machine_it_ran_on(tmp_path, monkeypatch):
+    import lgts.rl.approaches as approaches
+    from lgts.rl.rundir import platform_record
+
+    here = platform_record()
+    assert here["cpu_capability"] and here["torch"] and here["machine"]
+    run = create_run(tmp_path / "run", config("agrs", budget=1024, checkpoint_every=1))
+    run.run(max_steps=1)
+    again = open_run(tmp_path / "run")  # the same machine: one record
+    assert again.platforms == [here]
+    again.run(max_steps=1)
+    elsewhere = {**here, "cpu_capability": "AVX512"}
+    monkeypatch.setattr(approaches, "add_platform", lambda seen: [*seen, elsewhere])
+    open_run(tmp_path / "run").run()
+    assert read_json(tmp_path / "run" / "stats.json")["platforms"] == [here, elsewhere]
+
+
 def test_a_resumed_run_restores_its_counters(tmp_path):
     cfg = config("agrs", budget=3000, checkpoint_every=3)
     run = create_run(tmp_path / "run", cfg)

@@ -141,6 +141,21 @@ def test_resumed_run_ends_exactly_as_an_uninterrupted_one(llm_json, tmp_path):
         (tmp_path / "parts" / "curves.csv").read_text()
     edges = [read_json(tmp_path / name / "stats.json")["edges"] for name in ("whole", "parts")]
     assert edges[0] == edges[1]  # the outcome counts survive the checkpoint
+    platforms = [read_json(tmp_path / name / "stats.json")["platforms"]
+                 for name in ("whole", "parts")]
+    assert platforms[0] == platforms[1] and len(platforms[0]) == 1  # one machine
+    assert platforms[0][0]["cpu_capability"]
+
+
+def test_a_checkpoint_with_a_damaged_platform_list_is_named(llm_json, tmp_path):
+    run = TrainingRun.create(tmp_path / "run", config(llm_json))
+    run.run(max_steps=1)
+    state = tmp_path / "run" / "checkpoint" / "state.json"
+    data = json.loads(state.read_text())
+    data["platforms"] = "x86"
+    state.write_text(json.dumps(data))
+    with pytest.raises(InputError, match=r"state\.json: 'platforms' must be a list"):
+        TrainingRun.open(tmp_path / "run")
 
 
 def test_the_graph_must_use_the_environments_atoms(tmp_path):
