@@ -66,7 +66,7 @@ from lgts.graphs.shaping import GraphShaping, ShapingMode
 from lgts.graphs.subgoal import Edge, SubgoalGraph
 from lgts.io import atomic_write, read_json, write_json
 from lgts.rl.evaluate import ChainEvaluation
-from lgts.rl.integrity import DamagedRunFile, acquire, release
+from lgts.rl.integrity import DamagedRunFile, acquire, reading, release
 from lgts.rl.rundir import (
     CHECKPOINT_DIR,
     CURVE_COLUMNS,
@@ -521,7 +521,8 @@ class PolicyRun:
         set_global_rng_state(state["rng"])
         self.wall_s = float(state.get("wall_s", 0.0))
         self.sessions = int(state.get("sessions", 0))
-        self.platforms = checked_platforms(state.get("platforms"))
+        with reading(folder / STATE_FILE, "checkpoint"):
+            self.platforms = checked_platforms(state.get("platforms"))
         self._saved = (self.steps, state["model"], state["envs"])
 
     def checkpoint(self) -> None:

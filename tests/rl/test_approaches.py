@@ -117,6 +117,19 @@ def test_a_single_policy_run_records_each_machine_it_ran_on(tmp_path, monkeypatc
     assert read_json(tmp_path / "run" / "stats.json")["platforms"] == [here, elsewhere]
 
 
+def test_a_damaged_platform_list_names_the_checkpoint(tmp_path):
+    import json
+
+    run = create_run(tmp_path / "run", config("agrs", budget=1024, checkpoint_every=1))
+    run.run(max_steps=1)
+    state = tmp_path / "run" / "checkpoint" / "state.json"
+    data = json.loads(state.read_text())
+    data["platforms"] = [3]
+    state.write_text(json.dumps(data))
+    with pytest.raises(InputError, match=r"state\.json: 'platforms' must be a list"):
+        open_run(tmp_path / "run")
+
+
 def test_a_resumed_run_restores_its_counters(tmp_path):
     cfg = config("agrs", budget=3000, checkpoint_every=3)
     run = create_run(tmp_path / "run", cfg)
