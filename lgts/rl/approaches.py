@@ -702,12 +702,16 @@ def evaluate_saved_run(
                              f"{type(result).__name__}")
     stats = read_stats_for_update(directory) if write else {}
     k = episodes if episodes is not None else (run.config.eval_episodes or DEFAULT_EPISODES)
-    evaluation = run.evaluate(k, seed=seed, deterministic=deterministic)
-    result["success_rate"] = evaluation.success_rate
-    result["spec_success_rate"] = evaluation.spec_success_rate
-    result[EVALUATED_CHAIN_KEY] = [run.graph.start, run.graph.goal]
-    if write:
-        write_json(result_path, result)
-        stats["evaluation"] = evaluation.to_dict()
-        write_json(directory / STATS_FILE, stats)
+    lock = acquire(directory) if write else None  # a resume writes the same two files
+    try:
+        evaluation = run.evaluate(k, seed=seed, deterministic=deterministic)
+        result["success_rate"] = evaluation.success_rate
+        result["spec_success_rate"] = evaluation.spec_success_rate
+        result[EVALUATED_CHAIN_KEY] = [run.graph.start, run.graph.goal]
+        if write:
+            write_json(result_path, result)
+            stats["evaluation"] = evaluation.to_dict()
+            write_json(directory / STATS_FILE, stats)
+    finally:
+        release(lock)
     return evaluation, result

@@ -47,7 +47,7 @@ from typing import Any
 
 from lgts.curriculum import Teacher, result_dict
 from lgts.curriculum.edges import resolve_node
-from lgts.errors import InputError, LgtsError, UnknownNameError
+from lgts.errors import InputError, LgtsError
 from lgts.graphs.subgoal import Edge, SubgoalGraph, edge_name
 from lgts.io import atomic_write, read_json, write_json
 from lgts.logic.formula import Formula
@@ -641,11 +641,8 @@ def evaluate_path(
 
 def _check_run_env(config: RunConfig, directory: Path) -> None:
     """Refuse a run whose ``run.json`` names an environment lgts does not have."""
-    from lgts.envs import ENV_IDS
-
-    if config.env not in ENV_IDS:
-        raise UnknownNameError("LgTS environment", config.env, ENV_IDS,
-                               where=f"{directory / RUN_FILE}: env")
+    where = f"{directory / RUN_FILE}: "
+    check_env(config.env, config.env_kwargs, where=f"{where}env_kwargs", env_where=f"{where}env")
 
 
 def _last_success(directory: Path) -> dict[Edge, float]:

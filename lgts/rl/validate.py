@@ -161,14 +161,16 @@ def check_ppo_kwargs(ppo_kwargs: Mapping[str, Any], where: str = "--ppo") -> Non
     _check_table(where, ppo_kwargs, PPO_CHECKS, "PPO setting", "a table of PPO settings", " ")
 
 
-def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kwargs") -> None:
+def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kwargs",
+              env_where: str = "--env") -> None:
     """Refuse an environment that is not an LgTS domain, or keywords it does not take.
 
     Training needs the labelled environments of :data:`lgts.envs.ENV_IDS` (a Gymnasium
     id such as ``CartPole-v1`` has no propositions to learn edges from); they take
     ``size`` (up to :data:`MAX_SIZE`), ``max_steps`` and (the distractors domain)
     ``num_distractors``. A size below the domain's
-    minimum is refused when the environment is made.
+    minimum is refused when the environment is made. ``where`` and ``env_where`` name
+    where the keywords and the id came from in the errors.
 
     Raises:
         UnknownNameError: an unknown environment or keyword (with the nearest one).
@@ -178,7 +180,7 @@ def check_env(env_id: Any, env_kwargs: Mapping[str, Any], where: str = "--env-kw
 
     if not isinstance(env_id, str) or env_id not in lgts.envs.ENV_IDS:
         raise UnknownNameError("LgTS environment", str(env_id), lgts.envs.ENV_IDS,
-                               where="--env")
+                               where=env_where)
     check_env_kwargs(env_kwargs, where, f"keyword of {env_id}")
 
 

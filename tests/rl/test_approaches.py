@@ -204,6 +204,25 @@ def test_lgts_evaluate_re_evaluates_a_baseline(tmp_path):
     assert read_json(out / "stats.json")["evaluation"]["episodes"] == 4
 
 
+def test_evaluate_refuses_a_baseline_run_another_process_holds(tmp_path):
+    from lgts.rl.integrity import acquire, release
+
+    out = tmp_path / "run"
+    create_run(out, config("lfs")).run()
+    before = (out / "result.json").read_bytes(), (out / "stats.json").read_bytes()
+    holder = acquire(out)  # a resume or another evaluation writing the same files
+    try:
+        with pytest.raises(InputError, match="another process .* is using this run directory"):
+            evaluate_run(out, episodes=2)
+        assert ((out / "result.json").read_bytes(), (out / "stats.json").read_bytes()) == before
+        evaluation, _ = evaluate_run(out, episodes=2, write=False)  # reading needs no lock
+        assert evaluation.episodes == 2
+    finally:
+        release(holder)
+    evaluate_run(out, episodes=2)
+    assert read_json(out / "stats.json")["evaluation"]["episodes"] == 2
+
+
 def ppo_signature(model):
     policy = model.policy
     return {
