@@ -641,6 +641,17 @@ def summarise(records: Iterable[Mapping[str, Any]]) -> tuple[int, int, int]:
             sum(1 for r in records if r["status"] != "done"))
 
 
+#: RunConfig settings -> the ``lgts train`` flag that sets them (values, then switches).
+_TRAIN_FLAGS = {
+    "teacher": "--teacher", "interactions_per_step": "--interactions-per-step",
+    "horizon": "--horizon", "n_envs": "--n-envs", "window": "--window",
+    "eval_episodes": "--eval-episodes", "checkpoint_every": "--checkpoint-every",
+    "threads": "--threads", "full_horizon": "--full-horizon", "shaping": "--shaping",
+    "shaping_scale": "--shaping-scale", "tscl_tasks": "--tscl-tasks",
+}
+_TRAIN_SWITCHES = {"eval_deterministic": "--deterministic", "observe_monitor": "--observe-monitor"}
+
+
 def job_command(job: Mapping[str, Any], out: str | os.PathLike[str],
                 quote: Callable[[str], str] | None = None) -> str:
     """The ``lgts train`` command line that runs ``job`` on its own (for ``--dry-run``)."""
@@ -659,16 +670,14 @@ def job_command(job: Mapping[str, Any], out: str | os.PathLike[str],
         args += ["--domain", c["domain"]]
     from lgts.rl.rundir import RunConfig
 
-    defaults = RunConfig(env="-", graph="-").to_dict()
-    flags = {"teacher": "--teacher", "interactions_per_step": "--interactions-per-step",
-             "horizon": "--horizon", "n_envs": "--n-envs", "window": "--window",
-             "eval_episodes": "--eval-episodes", "checkpoint_every": "--checkpoint-every",
-             "threads": "--threads"}
-    for key, flag in flags.items():
-        if c.get(key) != defaults.get(key) and c.get(key) is not None:
+    # against the defaults of the job's own approach: lgts train gives TSCL its own teacher
+    defaults = RunConfig(env="-", graph="-", approach=c["approach"]).to_dict()
+    for key, flag in _TRAIN_FLAGS.items():
+        if c.get(key) is not None and c.get(key) != defaults.get(key):
             args += [flag, str(c[key])]
-    if c.get("eval_deterministic"):
-        args.append("--deterministic")
+    for key, flag in _TRAIN_SWITCHES.items():
+        if c.get(key):
+            args.append(flag)
     if c.get("ppo_kwargs"):
         args += ["--ppo", *[f"{k}={json.dumps(v)}" for k, v in c["ppo_kwargs"].items()]]
     if c.get("teacher_config"):

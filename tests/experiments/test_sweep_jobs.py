@@ -101,6 +101,42 @@ def test_dry_run_command(tmp_path):
     assert text.endswith("--out out/doorkey7/lgts-llm-seed3")
 
 
+def test_dry_run_commands_start_the_jobs_they_list(tmp_path, monkeypatch):
+    # every setting reaches the command, against the job's own approach's defaults (TSCL's
+    # teacher is progress): the run each command starts is the one the sweep would resume
+    import shlex
+
+    from lgts.cli import build_parser
+    from lgts.cli.train import _create
+
+    extra = """
+[overrides.tscl]
+teacher = "epsilon-greedy"
+tscl_tasks = "appendix"
+[overrides.agrs]
+shaping = "potential"
+shaping_scale = 2.0
+observe_monitor = true
+full_horizon = 50
+eval_deterministic = true
+"""
+    sweep = load_sweep(write_sweep(tmp_path, seeds=(1,), extra=extra,
+                                   approaches=("lgts", "agts", "tscl", "agrs")))
+    monkeypatch.chdir(tmp_path)
+    commands = {job["config"]["approach"]: job_command(job, "out") for job in sweep.jobs()}
+    for flag in ("--teacher epsilon-greedy ", "--tscl-tasks appendix "):
+        assert flag in commands["tscl"]
+    for flag in ("--full-horizon 50 ", "--shaping potential ", "--shaping-scale 2.0 ",
+                 "--deterministic ", "--observe-monitor "):
+        assert flag in commands["agrs"]
+    assert "--teacher" not in commands["lgts"] + commands["agts"]
+    for job in sweep.jobs():
+        argv = shlex.split(job_command(job, "out"))
+        assert argv[:2] == ["lgts", "train"]
+        _create(build_parser().parse_args(argv[1:]))
+        check_directory(job, tmp_path / "out" / job["dir"])  # the same settings
+
+
 def test_live_view_counts_and_estimates():
     stream = io.StringIO()
     view = SweepView(2, file=stream, live=False)
