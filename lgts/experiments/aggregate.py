@@ -310,8 +310,10 @@ def success_curve(run: Run) -> list[tuple[int, float]]:
 
     The estimate is the best product, over the paths from the start to the goal, of the
     latest success rates of the path's edges (an edge not trained yet counts 0), the
-    quantity ``lgts simulate`` reports as the chained estimate. A single-policy run has
-    one edge from the start to the goal, whose success rate it is.
+    quantity ``lgts simulate`` reports as the chained estimate. A run whose curves name a
+    task that is not an edge of its graph has one policy for the whole task (LFS, AgRS,
+    LgRS, or TSCL with its ``appendix`` sub-goal tasks): its estimate is the latest success
+    rate of the task from the start to the goal.
 
     Examples:
         >>> rows = [{"interactions": 10, "src": "s", "dst": "k", "success_rate": 0.5},
@@ -324,10 +326,17 @@ def success_curve(run: Run) -> list[tuple[int, float]]:
     latest: dict[tuple[str, str], float] = {}
     points = [(0, 0.0)]
     whole = (start, goal)
+    known = set(edges)
+    # tasks that are not edges of the graph: one policy's whole task, or its sub-goal tasks
+    # beside it (TSCL's appendix set), which have no chain; the whole task's rate is held
+    one_policy = any((row["src"], row["dst"]) not in known for row in run.curves)
+    held = 0.0
     for row in run.curves:
         edge = (row["src"], row["dst"])
-        if edge == whole and edge not in edges:  # a single policy's pseudo-edge
-            points.append((int(row["interactions"]), float(row["success_rate"])))
+        if one_policy:
+            if edge == whole:
+                held = float(row["success_rate"])
+            points.append((int(row["interactions"]), held))
             continue
         latest[edge] = float(row["success_rate"])
         points.append((int(row["interactions"]), _best_chain(edges, start, goal, latest)))
@@ -511,8 +520,9 @@ def _run_file(path: Path) -> dict[str, Any]:
 def _curves(directory: Path) -> list[dict[str, Any]]:
     if not (directory / CURVES_FILE).is_file():
         return []
-    return [{"interactions": row["interactions"], "src": row["src"], "dst": row["dst"],
-             "success_rate": row["success_rate"], "edge_interactions": row["edge_interactions"]}
+    return [{"interactions": row["interactions"], "edge": row["edge"], "src": row["src"],
+             "dst": row["dst"], "success_rate": row["success_rate"],
+             "edge_interactions": row["edge_interactions"]}
             for row in read_curves(directory)]
 
 

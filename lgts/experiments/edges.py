@@ -8,9 +8,10 @@ that :func:`lgts.experiments.aggregate.collect` finds, :func:`edge_table` gives 
   teacher's status: ``learned``, ``discarded``, ``active`` or ``inactive``, the
   interactions the edge took and where it was learned);
 - then the tasks that only ``curves.csv`` names (a single-policy curriculum's sub-tasks,
-  TSCL's): status ``trained``. Such a run's one edge of ``result.json``, start to goal,
-  has no teacher steps of its own; its episodes are those of the tasks that end at the
-  goal;
+  TSCL's, by the name in its ``edge`` column: ``src -> dst`` for the oracle graph's edge
+  tasks, the node or ``target`` for the appendix set): status ``trained``. Such a run's
+  one edge of ``result.json``, start to goal, has no teacher steps of its own; its
+  episodes are those of the tasks that end at the goal;
 
 with the teacher steps spent on each (rows of ``curves.csv``, and their share of the
 run's), its training episodes and successes and the chains run to bring its episodes to
@@ -45,6 +46,7 @@ from typing import Any, NamedTuple
 
 from lgts.errors import InputError
 from lgts.experiments.aggregate import Collection, Run
+from lgts.graphs.subgoal import edge_name
 from lgts.rl.integrity import reading
 from lgts.rl.names import APPROACHES
 from lgts.rl.rundir import RESULT_FILE, STATS_FILE
@@ -88,6 +90,8 @@ class EdgeRow:
         last_success: its success rate at its last teacher step (None: never trained).
         peak_success: its best success rate at any teacher step.
         learned_at: the run's interactions when it was learned (None: not learned).
+        task: the name ``curves.csv`` gives a task that is not an edge of ``result.json``
+            (a TSCL sub-task; None for the edges).
     """
 
     src: str
@@ -104,11 +108,12 @@ class EdgeRow:
     last_success: float | None
     peak_success: float | None
     learned_at: int | None
+    task: str | None = None
 
     @property
     def name(self) -> str:
-        """``src -> dst``."""
-        return f"{self.src} -> {self.dst}"
+        """``src -> dst``, or the task's own name where it has another (``target``)."""
+        return self.task or edge_name((self.src, self.dst))
 
 
 @dataclass(frozen=True)
@@ -153,9 +158,9 @@ def edge_table(collection: Collection) -> list[SettingEdges]:
 
 def edge_rows(run: Run) -> list[EdgeRow]:
     """One row per edge of ``run`` (see the module docstring)."""
-    steps: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    steps: dict[str, list[dict[str, Any]]] = {}  # task name -> its rows of curves.csv
     for row in run.curves:
-        steps.setdefault((row["src"], row["dst"]), []).append(row)
+        steps.setdefault(_task_name(row), []).append(row)
     total = len(run.curves)
     run_spent = int(run.result.get("interactions") or 0)
     counts = _episodes(run)
@@ -163,22 +168,31 @@ def edge_rows(run: Run) -> list[EdgeRow]:
     seen = set()
     for edge in _result_edges(run):
         key = (edge["src"], edge["dst"])
-        seen.add(key)
-        rows.append(_row(key, edge["status"], int(edge["interactions"]), steps.get(key, []),
+        name = edge_name(key)
+        seen.add(name)
+        rows.append(_row(key, edge["status"], int(edge["interactions"]), steps.get(name, []),
                          total, run_spent, counts.get(key), edge.get("converged_at")))
     tasks = _tasks(run)
-    for key, trained in steps.items():
-        if key not in seen:
+    for name, trained in steps.items():
+        if name not in seen:
+            key = (trained[0]["src"], trained[0]["dst"])
             spent = int(trained[-1].get("edge_interactions", 0))
-            rows.append(_row(key, TRAINED, spent, trained, total, run_spent,
-                             tasks.get(f"{key[0]} -> {key[1]}"), None))
+            rows.append(_row(key, TRAINED, spent, trained, total, run_spent, tasks.get(name),
+                             None, task=name))
     return rows
 
 
+def _task_name(row: dict[str, Any]) -> str:
+    """The task a row of ``curves.csv`` trained: its ``edge`` column, else ``src -> dst``."""
+    name = row.get("edge")
+    return name if isinstance(name, str) and name else edge_name((row["src"], row["dst"]))
+
+
 def _row(key: tuple[str, str], status: str, interactions: int, steps: Sequence[dict[str, Any]],
-         total: int, spent: int, counts: _Counts | None, learned_at: int | None) -> EdgeRow:
+         total: int, spent: int, counts: _Counts | None, learned_at: int | None,
+         task: str | None = None) -> EdgeRow:
     rates = [float(s["success_rate"]) for s in steps]
-    return EdgeRow(
+    return EdgeRow(task=task,
         src=key[0], dst=key[1], status=status, interactions=interactions,
         interaction_share=interactions / spent if spent else None,
         teacher_steps=len(steps), step_share=len(steps) / total if total else None,
@@ -321,7 +335,7 @@ def _csv(table: Sequence[SettingEdges]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["setting", "run", "approach", "graph", "seed", "converged",
-                     "run_interactions", "src", "dst", "status", "interactions",
+                     "run_interactions", "src", "dst", "task", "status", "interactions",
                      "interaction_share", "teacher_steps", "step_share", "episodes",
                      "successes", "chain_attempts", "chain_failures", "last_success",
                      "peak_success", "learned_at"])
@@ -332,7 +346,7 @@ def _csv(table: Sequence[SettingEdges]) -> str:
                 writer.writerow([
                     setting.setting, entry.name, run.approach, run.graph_name, run.seed,
                     bool(run.result.get("converged")), run.result["interactions"],
-                    row.src, row.dst, row.status, row.interactions,
+                    row.src, row.dst, row.name, row.status, row.interactions,
                     _plain(row.interaction_share), row.teacher_steps,
                     _plain(row.step_share), _plain(row.episodes), _plain(row.successes),
                     _plain(row.chain_attempts), _plain(row.chain_failures),

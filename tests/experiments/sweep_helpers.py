@@ -68,6 +68,7 @@ def fake_run(directory: Path, *, approach: str, seed: int, interactions: int, su
         writer = csv.writer(fh)
         writer.writerow(["step", "interactions", "edge", "src", "dst", "edge_interactions",
                          "success_rate", "average_return", "q"])
-        for i, (n, src, dst, rate) in enumerate(curves, 1):
-            writer.writerow([i, n, f"{src} -> {dst}", src, dst, n, rate, rate, 0.0])
+        for i, (n, src, dst, rate, *task) in enumerate(curves, 1):  # task: a name of its own
+            writer.writerow([i, n, task[0] if task else f"{src} -> {dst}", src, dst, n, rate,
+                             rate, 0.0])
     return directory

@@ -73,6 +73,25 @@ def _tscl_run(directory: Path) -> Path:
     return run
 
 
+def _tscl_appendix_run(directory: Path) -> Path:
+    """TSCL's appendix task set: tasks named by their node, and the target task."""
+    curves = [(1000, START, K2, 0.2, K2), (2000, START, GOAL, 0.0, "target"),
+              (3000, START, K2, 0.7, K2), (4000, START, GOAL, 0.25, "target"),
+              (5000, START, DOOR, 0.1, DOOR)]
+    run = fake_run(directory, approach="tscl", seed=1, interactions=5000, success=0.0,
+                   converged=False, graph=LLM, curves=curves, graph_path="oracle.ltlf")
+    result = json.loads((run / "result.json").read_text())
+    result["edges"] = [{"src": START, "dst": GOAL, "status": "active", "interactions": 5000,
+                        "converged_at": None}]
+    (run / "result.json").write_text(json.dumps(result))
+    (run / "stats.json").write_text(json.dumps({"wall_s": 2.0, "edges": [
+        {"src": START, "dst": GOAL, "episodes": 6, "successes": 1}], "tasks": [
+        {"task": K2, "episodes": 50, "successes": 20}, {"task": DOOR, "episodes": 7,
+                                                         "successes": 1},
+        {"task": "target", "episodes": 6, "successes": 1}]}))
+    return run
+
+
 def _rows(directory: Path):
     setting, = edge_table(collect(directory))
     entry, = setting.runs
@@ -106,6 +125,25 @@ def test_a_single_policy_curriculum_lists_its_tasks(tmp_path):
     assert (task.interactions, task.episodes, task.successes, task.last_success) == \
         (2000, 50, 40, 0.9)
     assert rows[(K2, DOOR)].episodes == 9
+
+
+def test_tscl_appendix_tasks_are_rows_of_their_own(tmp_path):
+    # named by their node and 'target', not src -> dst: the target task, start to goal, is
+    # not the result's start-to-goal edge, and each task finds its counts
+    setting, = edge_table(collect(_tscl_appendix_run(tmp_path / "tscl-1")))
+    entry, = setting.runs
+    rows = {r.name: r for r in entry.rows}
+    assert list(rows) == [f"{START} -> {GOAL}", K2, "target", DOOR]
+    assert (rows[f"{START} -> {GOAL}"].teacher_steps, rows[f"{START} -> {GOAL}"].episodes) == \
+        (0, 6)
+    target = rows["target"]
+    assert (target.status, target.src, target.dst, target.teacher_steps, target.episodes,
+            target.successes, target.last_success) == (TRAINED, START, GOAL, 2, 6, 1, 0.25)
+    assert (rows[K2].teacher_steps, rows[K2].episodes, rows[K2].peak_success) == (2, 50, 0.7)
+    assert rows[DOOR].episodes == 7
+    lines = list(csv.DictReader(io.StringIO(render_edges([setting], "csv"))))
+    assert [line["task"] for line in lines] == list(rows)
+    assert "| `target` | trained |" in render_edges([setting], "md")
 
 
 def test_runs_are_ordered_by_approach_then_seed(tmp_path):

@@ -216,6 +216,14 @@ def test_a_single_policy_run_curve_is_its_own_success():
             {"interactions": 20, "src": "s", "dst": "g", "success_rate": 0.9}]
     run = Run(Path("."), "x", "agrs", "oracle", "oracle", 0, {}, curves=rows, graph=graph)
     assert success_curve(run) == [(0, 0.0), (10, 0.3), (20, 0.9)]
+    # TSCL's appendix tasks: the start-to-k task is an edge of the graph, the k-to-g one is
+    # not, and the target task's rate holds between its steps (no chain of one policy)
+    appendix = [{"interactions": 10, "src": "s", "dst": "k", "success_rate": 0.8},
+                {"interactions": 20, "src": "s", "dst": "g", "success_rate": 0.4},
+                {"interactions": 30, "src": "s", "dst": "k", "success_rate": 0.9},
+                {"interactions": 40, "src": "s", "dst": "g", "success_rate": 0.5}]
+    run = Run(Path("."), "x", "tscl", "oracle", "oracle", 0, {}, curves=appendix, graph=graph)
+    assert success_curve(run) == [(0, 0.0), (10, 0.0), (20, 0.4), (30, 0.4), (40, 0.5)]
 
 
 def _edit_json(path, change):
