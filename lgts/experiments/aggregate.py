@@ -363,10 +363,19 @@ def _row(approach: str, runs: Sequence[Run], p: float | None = None) -> Approach
 def _ged(setting: SettingRuns, timeout: float) -> GEDSummary | None:
     if setting.oracle_graph is None:
         return None
-    graphs: dict[str, dict[str, Any]] = {}
+    graphs: dict[str, dict[str, Any]] = {}  # name -> graph, one entry per distinct graph
+    seen: set[str] = set()
     for run in setting.runs:
         if run.graph_kind == "llm" and run.graph is not None:
-            graphs.setdefault(run.graph_name, run.graph)
+            content = json.dumps(run.graph, sort_keys=True)
+            if content in seen:
+                continue
+            seen.add(content)
+            name, n = run.graph_name, 1
+            while name in graphs:  # loose runs' graphs are named by their file's stem
+                n += 1
+                name = f"{run.graph_name} ({n})"
+            graphs[name] = run.graph
     if not graphs:
         return None
     from lgts.analysis.ged import graph_edit_distance

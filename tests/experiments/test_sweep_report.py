@@ -126,6 +126,18 @@ def test_the_wall_clock_of_a_run_is_its_least_to_its_most(tmp_path):
         ("468.2", "2614"), ("4785.4", "4785.4"), ("", "")]
 
 
+def test_loose_llm_graphs_of_the_same_file_name_are_all_measured(runs):
+    # every shipped answer is called llm.json: two different graphs are two values
+    synonyms = load_graph(specs_dir() / "doorkey_synonyms" / "llm.json").graph.to_json()
+    assert synonyms != LLM
+    fake_run(runs / "synonyms" / "lgts-0", approach="lgts", seed=0, interactions=5000,
+             success=1.0, converged=True, graph=synonyms)
+    small = summarise(collect(runs))[0]
+    assert small.setting.name == "LgTS-DoorKey-v0 size=7"
+    assert small.ged is not None and small.ged.stat.n == 2
+    assert small.ged.values["llm"] == 2.0 and set(small.ged.values) == {"llm", "llm (2)"}
+
+
 def test_success_curve_is_the_best_chain(runs):
     run = next(r for r in collect(runs).settings[0].runs if r.approach == "lgts")
     # the chain Key_2 -> Door -> Goal: 1.0 * 0.8 * 0.5 once the last edge has a rate
