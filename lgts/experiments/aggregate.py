@@ -4,10 +4,12 @@
 (written by ``lgts experiment``; their settings, axis values and oracle graphs come from
 it), and any other run directory (a folder holding ``result.json``), grouped by
 environment and keywords (those that differ from the environment's defaults: a run made
-with ``size=10`` groups with one made without keywords where 10 is the default). It
-reads only ``run.json``, ``result.json``, ``curves.csv`` and ``stats.json``, so
-committed results without models are enough; ``spec_success_rate`` is optional in
-``result.json`` and reported where present.
+with ``size=10`` groups with one made without keywords where 10 is the default); a run
+directory without ``result.json`` (still training, or stopped) is listed as not finished
+in its setting, as a sweep's unfinished jobs are. It reads only ``run.json``,
+``result.json``, ``curves.csv`` and ``stats.json``, so committed results without models
+are enough; ``spec_success_rate`` is optional in ``result.json`` and reported where
+present.
 
 :func:`summarise` gives, for every setting, one :class:`ApproachSummary` per approach
 (interactions, success and spec success as mean and sample standard deviation over the
@@ -235,6 +237,14 @@ def collect(root: str | os.PathLike[str]) -> Collection:
                 continue
             group.runs.append(_read_run(directory, key, job["approach"], job["graph"],
                                         job["graph_kind"], job["seed"]))
+    for run_path in sorted(root.rglob(RUN_FILE)):  # loose runs still training, or failed
+        directory = run_path.parent
+        if directory.resolve() in covered or (directory / RESULT_FILE).is_file():
+            continue
+        covered.add(directory.resolve())
+        name = _loose_setting(_config(directory), {})
+        settings.setdefault(name, SettingRuns(name=name)).unfinished.append(
+            _relative_name(directory, root))
     for result_path in sorted(root.rglob(RESULT_FILE)):
         directory = result_path.parent
         if directory.resolve() in covered:
@@ -250,6 +260,9 @@ def collect(root: str | os.PathLike[str]) -> Collection:
         group.runs.append(run)
     if not settings:
         raise InputError(f"{root}: no runs (no {RESULT_FILE}) and no {SWEEP_FILE} below it")
+    if not any(s.runs for s in settings.values()) and (root / RUN_FILE).is_file():
+        raise InputError(f"{root}: the run has not finished (no {RESULT_FILE}); finish it "
+                         f"with lgts train --resume {root}")
     wall = sum(float(r.stats.get("wall_s") or 0.0) for s in settings.values() for r in s.runs)
     return Collection(root=root, settings=list(settings.values()), axis=axis, wall_s=wall)
 
@@ -404,12 +417,22 @@ def _read_run(directory: Path, setting: str, approach: str, graph_name: str, kin
                curves=_curves(directory))
 
 
+def _loose_setting(config: Mapping[str, Any], result: Mapping[str, Any]) -> str:
+    """A loose run's setting: its environment and the keywords that are not defaults."""
+    env = config.get("env", result.get("env", "?"))
+    kwargs = non_default_kwargs(env, config.get("env_kwargs") or {})
+    return env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
+
+
+def _relative_name(directory: Path, root: Path) -> str:
+    name = directory.relative_to(root).as_posix()
+    return name if name != "." else directory.resolve().name
+
+
 def _loose_run(directory: Path) -> Run:
     result = _result(directory / RESULT_FILE)
     config = _config(directory)
-    env = config.get("env", result.get("env", "?"))
-    kwargs = non_default_kwargs(env, config.get("env_kwargs") or {})
-    setting = env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
+    setting = _loose_setting(config, result)
     approach = str(result.get("approach", config.get("approach", "?")))
     graph_path = str(result.get("graph", config.get("graph", "")))
     if approach in LLM_GRAPH_APPROACHES or approach in SPEC_GRAPH_APPROACHES:

@@ -78,9 +78,7 @@ def markdown(summaries: Sequence[SettingSummary], *,
                          f"{'' if summary.ged.exact else ' (not all proven optimal)'}.")
             lines.append("")
         if setting.unfinished:
-            lines.append(f"Not finished: {len(setting.unfinished)} job(s) "
-                         f"({', '.join(setting.unfinished[:5])}"
-                         f"{', ...' if len(setting.unfinished) > 5 else ''}).")
+            lines.append(unfinished_note(setting.unfinished))
             lines.append("")
         for path in figures.get(setting.name, ()):
             lines.append(f"![{setting.name}]({path})")
@@ -99,7 +97,8 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
                      "interactions_mean", "interactions_sd", "success_mean", "success_sd",
                      "spec_success_mean", "spec_success_sd", "spec_success_n",
                      "ged_mean", "ged_sd", "ged_graphs", "wall_s_mean",
-                     f"p_interactions_vs_{REFERENCE}", "wall_s_min", "wall_s_max"])
+                     f"p_interactions_vs_{REFERENCE}", "wall_s_min", "wall_s_max",
+                     "unfinished"])
     for summary in summaries:
         s = summary.setting
         ged = summary.ged
@@ -113,7 +112,11 @@ def to_csv(summaries: Sequence[SettingSummary]) -> str:
                 _num(None if ged is None else ged.stat.sd), 0 if ged is None else ged.stat.n,
                 _num(row.wall_s.mean), _num(row.p_interactions),
                 *((_num(v) for v in row.wall_range) if row.wall_range else ("", "")),
+                len(s.unfinished),
             ])
+        if not summary.rows and s.unfinished:  # a setting of which nothing has finished
+            writer.writerow([s.name, s.env, _num(s.axis), "", 0, 0, *[""] * 14,
+                             len(s.unfinished)])
     return buffer.getvalue()
 
 
@@ -130,6 +133,8 @@ def latex(summaries: Sequence[SettingSummary], *, title: str = "") -> str:
         tests = _tests(summary)
         if tests:
             caption += " " + tex_escape(tests)
+        if s.unfinished:
+            caption += " " + tex_escape(unfinished_note(s.unfinished))
         lines += [
             "\\begin{table}[t]",
             "\\centering",
@@ -145,6 +150,17 @@ def latex(summaries: Sequence[SettingSummary], *, title: str = "") -> str:
                          f"{row.trials} \\\\")
         lines += ["\\bottomrule", "\\end{tabular}", "\\end{table}", ""]
     return "\n".join(lines)
+
+
+def unfinished_note(directories: Sequence[str]) -> str:
+    """``Not finished: 2 job(s) (a, b).``: the run directories without a result (five named).
+
+    Examples:
+        >>> unfinished_note(["lgts-seed3", "lgts-seed4"])
+        'Not finished: 2 job(s) (lgts-seed3, lgts-seed4).'
+    """
+    more = ", ..." if len(directories) > 5 else ""
+    return (f"Not finished: {len(directories)} job(s) ({', '.join(directories[:5])}{more}).")
 
 
 def _tests(summary: SettingSummary) -> str:

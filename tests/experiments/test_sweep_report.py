@@ -79,8 +79,8 @@ def test_tables_of_loose_runs(runs):
     rows = render(summaries, "csv").splitlines()
     assert rows[0].startswith("setting,env,axis,approach,trials,reached,interactions_mean")
     assert rows[1].startswith("LgTS-DoorKey-v0 size=7,LgTS-DoorKey-v0,,lgts,2,2,5000,")
-    assert rows[0].endswith(",p_interactions_vs_lgts,wall_s_min,wall_s_max")
-    assert rows[1].endswith(",,10,10")
+    assert rows[0].endswith(",p_interactions_vs_lgts,wall_s_min,wall_s_max,unfinished")
+    assert rows[1].endswith(",,10,10,0")
 
 
 def test_welch_test_against_lgts(tmp_path):
@@ -187,6 +187,37 @@ def test_report_reads_sweep_json_with_an_axis(tmp_path):
     assert "![sweep](axis.png)" in text
     assert "Not finished: 1 job(s) (size8/agts-oracle-seed0)." in text
     assert "| lgts | 3,000 ± 1 |" in text
+    # every format, and the edge tables, say so
+    assert lgts_cli.main(["report", str(root), "-o", str(out), "--format", "csv"]) == 0
+    rows = list(csv.DictReader(io.StringIO((out / "report.csv").read_text())))
+    assert [(r["setting"], r["unfinished"]) for r in rows] == [("size7", "0"), ("size8", "1")]
+    assert lgts_cli.main(["report", str(root), "-o", str(out), "--format", "latex"]) == 0
+    assert "Not finished: 1 job(s) (size8/agts-oracle-seed0).}" in (out / "report.tex").read_text()
+    for fmt, file in (("md", "edges.md"), ("latex", "edges.tex")):
+        assert lgts_cli.main(["report", str(root), "--edges", "-o", str(out), "--format",
+                              fmt]) == 0
+        assert "Not finished: 1 job(s) (size8/agts-oracle-seed0)." in (out / file).read_text()
+
+
+def test_loose_runs_without_a_result_are_not_finished(runs, capsys):
+    # a run still training beside finished ones: listed in its setting, in no table row
+    run = runs / "big" / "lgts-2"
+    fake_run(run, approach="lgts", seed=2, interactions=7, success=1.0, converged=False,
+             graph=LLM, env_kwargs={"size": 10})
+    (run / "result.json").unlink()
+    setting = next(s for s in collect(runs).settings if s.name == "LgTS-DoorKey-v0")
+    assert setting.unfinished == ["big/lgts-2"] and len(setting.runs) == 2
+    # a setting of which nothing has finished still has its line in the CSV
+    lone = runs / "long" / "lgts-0"
+    (lone / "result.json").unlink()
+    rows = list(csv.DictReader(io.StringIO(render(summarise(collect(runs)), "csv"))))
+    assert ("LgTS-DoorKey-v0 max_steps=50", "", "1") in \
+        [(r["setting"], r["approach"], r["unfinished"]) for r in rows]
+    # one run's folder that has not finished: said so, not "no runs"
+    assert lgts_cli.main(["report", str(run)]) == 2
+    err = capsys.readouterr().err
+    assert f"{run}: the run has not finished (no result.json); finish it with lgts train " \
+           f"--resume {run}" in err and "Traceback" not in err
 
 
 def test_report_errors(tmp_path, capsys):
