@@ -425,9 +425,16 @@ def _cpu_model() -> str | None:
 
 
 def add_platform(platforms: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """``platforms`` (of the sessions so far) with this session's, unless it is the last's."""
+    """``platforms`` (of the sessions so far) with this session's, unless it is among them.
+
+    Examples:
+        >>> add_platform([platform_record()]) == [platform_record()]
+        True
+        >>> len(add_platform([{"cpu": "elsewhere"}, platform_record()]))
+        2
+    """
     here = platform_record()
-    return list(platforms) if platforms and platforms[-1] == here else [*platforms, here]
+    return list(platforms) if here in platforms else [*platforms, here]
 
 
 def checked_platforms(value: Any) -> list[dict[str, Any]]:
