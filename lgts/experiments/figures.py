@@ -16,6 +16,7 @@ import os
 import re
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -66,10 +67,7 @@ def success_figure(summary: SettingSummary, output: str | os.PathLike[str], *,
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize="small")
     figure.tight_layout()
-    output = Path(output)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(output, dpi=dpi)
-    return output
+    return _save(figure, Path(output), dpi)
 
 
 def axis_figure(summaries: Sequence[SettingSummary], axis: str,
@@ -119,9 +117,19 @@ def axis_figure(summaries: Sequence[SettingSummary], axis: str,
         ax.grid(alpha=0.3)
         ax.legend(fontsize="small")
     figure.tight_layout()
-    output = Path(output)
+    return _save(figure, Path(output), dpi)
+
+
+def _save(figure: Any, output: Path, dpi: int) -> Path:
+    """Write ``figure`` to ``output`` atomically (its format from the file's suffix)."""
+    import io
+
+    from lgts.io import atomic_write
+
+    buffer = io.BytesIO()
+    figure.savefig(buffer, dpi=dpi, format=output.suffix.lstrip(".").lower() or "png")
     output.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(output, dpi=dpi)
+    atomic_write(output, buffer.getvalue())
     return output
 
 
