@@ -85,6 +85,7 @@ from lgts.rl.rundir import (
     policy_file,
     read_run,
     read_stats_for_update,
+    record_evaluation,
     refuse_lost_checkpoint,
     run_seeds,
 )
@@ -705,13 +706,8 @@ def evaluate_saved_run(
     lock = acquire(directory) if write else None  # a resume writes the same two files
     try:
         evaluation = run.evaluate(k, seed=seed, deterministic=deterministic)
-        result["success_rate"] = evaluation.success_rate
-        result["spec_success_rate"] = evaluation.spec_success_rate
-        result[EVALUATED_CHAIN_KEY] = [run.graph.start, run.graph.goal]
-        if write:
-            write_json(result_path, result)
-            stats["evaluation"] = evaluation.to_dict()
-            write_json(directory / STATS_FILE, stats)
+        record_evaluation(directory, result, stats, evaluation,
+                          [run.graph.start, run.graph.goal], write)
     finally:
         release(lock)
     return evaluation, result

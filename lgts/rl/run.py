@@ -76,6 +76,7 @@ from lgts.rl.rundir import (
     read_curves,
     read_run,
     read_stats_for_update,
+    record_evaluation,
     refuse_lost_checkpoint,
     run_seeds,
 )
@@ -560,13 +561,7 @@ def evaluate_run(
         evaluation = evaluate_chain(env_factory(config), graph, chain, policies,
                                     **_evaluation_settings(config, episodes, seed),
                                     spec=oracle_spec(config, directory))
-        result["success_rate"] = evaluation.success_rate
-        result["spec_success_rate"] = evaluation.spec_success_rate
-        result[EVALUATED_CHAIN_KEY] = chain
-        if write:
-            write_json(result_path, result)
-            stats["evaluation"] = evaluation.to_dict()
-            write_json(directory / STATS_FILE, stats)
+        record_evaluation(directory, result, stats, evaluation, chain, write)
     finally:
         release(lock)
     return evaluation, result

@@ -21,7 +21,7 @@ from lgts.curriculum.config import DEFAULT_BUDGET, TeacherConfig
 from lgts.envs.edge_task import DEFAULT_HORIZON
 from lgts.errors import InputError, UnknownNameError
 from lgts.graphs.subgoal import Edge, SubgoalGraph
-from lgts.io import MAX_JSON_BYTES, read_json, read_text
+from lgts.io import MAX_JSON_BYTES, read_json, read_text, write_json
 from lgts.names import (
     SHAPING_NAMES,
     STRATEGY_NAMES,
@@ -305,6 +305,25 @@ def read_stats_for_update(directory: str | os.PathLike[str]) -> dict[str, Any]:
     path = Path(directory) / STATS_FILE
     stats = read_json(path) if path.is_file() else {}
     return stats if isinstance(stats, dict) else {}
+
+
+def record_evaluation(directory: str | os.PathLike[str], result: dict[str, Any],
+                      stats: dict[str, Any], evaluation: Any, chain: list[str],
+                      write: bool) -> None:
+    """Put a re-evaluation of a finished run into ``result`` (and, with ``write``, its files).
+
+    ``result`` gets the success rates and the chain evaluated; with ``write``,
+    ``result.json`` and ``stats.json`` (``stats`` with the evaluation's details) are
+    written atomically. The caller holds the run's lock.
+    """
+    result["success_rate"] = evaluation.success_rate
+    result["spec_success_rate"] = evaluation.spec_success_rate
+    result[EVALUATED_CHAIN_KEY] = chain
+    if write:
+        directory = Path(directory)
+        write_json(directory / RESULT_FILE, result)
+        stats["evaluation"] = evaluation.to_dict()
+        write_json(directory / STATS_FILE, stats)
 
 
 def read_curves(directory: str | os.PathLike[str]) -> list[dict[str, Any]]:

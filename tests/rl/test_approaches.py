@@ -204,11 +204,19 @@ def test_lgts_evaluate_re_evaluates_a_baseline(tmp_path):
     assert read_json(out / "stats.json")["evaluation"]["episodes"] == 4
 
 
-def test_evaluate_refuses_a_baseline_run_another_process_holds(tmp_path):
+@pytest.mark.parametrize("approach", ["lfs", "lgts"])
+def test_evaluate_refuses_a_run_another_process_holds(tmp_path, approach):
+    import json
+
     from lgts.rl.integrity import acquire, release
 
     out = tmp_path / "run"
-    create_run(out, config("lfs")).run()
+    if approach == "lgts":  # one edge the first teacher step learns: a finished chain
+        graph = tmp_path / "llm.json"
+        graph.write_text(json.dumps({"paths": [["At(OutsideRoom)", "!Holding(Key_1)"]]}))
+        TrainingRun.create(out, config("lgts", graph=str(graph))).run()
+    else:
+        create_run(out, config(approach)).run()
     before = (out / "result.json").read_bytes(), (out / "stats.json").read_bytes()
     holder = acquire(out)  # a resume or another evaluation writing the same files
     try:

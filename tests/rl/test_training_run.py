@@ -118,26 +118,6 @@ def test_the_trivial_chain_is_evaluated(llm_json, tmp_path):
     assert read_json(out / "stats.json")["evaluation"]["episodes"] == 7
 
 
-def test_evaluate_refuses_a_run_another_process_holds(llm_json, tmp_path):
-    from lgts.rl.integrity import acquire, release
-
-    llm_json.write_text(json.dumps({"paths": [[OUT, "!Holding(Key_1)"]]}))
-    out = tmp_path / "run"
-    TrainingRun.create(out, config(llm_json, eval_episodes=3)).run()
-    before = (out / "result.json").read_bytes(), (out / "stats.json").read_bytes()
-    holder = acquire(out)  # a resume or another evaluation writing the same files
-    try:
-        with pytest.raises(InputError, match="another process .* is using this run directory"):
-            evaluate_run(out, episodes=2)
-        assert ((out / "result.json").read_bytes(), (out / "stats.json").read_bytes()) == before
-        evaluation, _ = evaluate_run(out, episodes=2, write=False)  # reading needs no lock
-        assert evaluation.episodes == 2
-    finally:
-        release(holder)
-    evaluate_run(out, episodes=2)
-    assert read_json(out / "stats.json")["evaluation"]["episodes"] == 2
-
-
 def test_a_non_empty_directory_is_refused(llm_json, tmp_path):
     out = tmp_path / "run"
     out.mkdir()
