@@ -57,20 +57,29 @@ def _lgts_run(directory: Path) -> Path:
     return run
 
 
-def _tscl_run(directory: Path) -> Path:
-    """A single policy trained on sub-tasks: result.json has one start-to-goal edge."""
-    curves = [(1000, START, K2, 0.2), (2000, START, K2, 0.9), (3000, K2, DOOR, 0.1)]
-    run = fake_run(directory, approach="tscl", seed=0, interactions=3000, success=0.0,
-                   converged=False, graph=LLM, curves=curves, graph_path="oracle.ltlf")
+def _one_policy_run(directory: Path, seed: int, curves, goal: tuple[int, int],
+                    tasks: dict[str, tuple[int, int]]) -> Path:
+    """A TSCL run: one start-to-goal edge in result.json, ``tasks`` name -> (episodes,
+    successes) in stats.json, ``goal`` the goal tasks' episodes and successes."""
+    interactions = curves[-1][0]
+    run = fake_run(directory, approach="tscl", seed=seed, interactions=interactions,
+                   success=0.0, converged=False, graph=LLM, curves=curves,
+                   graph_path="oracle.ltlf")
     result = json.loads((run / "result.json").read_text())
-    result["edges"] = [{"src": START, "dst": GOAL, "status": "active", "interactions": 3000,
-                        "converged_at": None}]
+    result["edges"] = [{"src": START, "dst": GOAL, "status": "active",
+                        "interactions": interactions, "converged_at": None}]
     (run / "result.json").write_text(json.dumps(result))
     (run / "stats.json").write_text(json.dumps({"wall_s": 2.0, "edges": [
-        {"src": START, "dst": GOAL, "episodes": 5, "successes": 0}], "tasks": [
-        {"task": f"{START} -> {K2}", "episodes": 50, "successes": 40},
-        {"task": f"{K2} -> {DOOR}", "episodes": 9, "successes": 1}]}))
+        {"src": START, "dst": GOAL, "episodes": goal[0], "successes": goal[1]}], "tasks": [
+        {"task": name, "episodes": n, "successes": k} for name, (n, k) in tasks.items()]}))
     return run
+
+
+def _tscl_run(directory: Path) -> Path:
+    """A single policy trained on the oracle graph's edge tasks."""
+    curves = [(1000, START, K2, 0.2), (2000, START, K2, 0.9), (3000, K2, DOOR, 0.1)]
+    return _one_policy_run(directory, 0, curves, (5, 0), {f"{START} -> {K2}": (50, 40),
+                                                          f"{K2} -> {DOOR}": (9, 1)})
 
 
 def _tscl_appendix_run(directory: Path) -> Path:
@@ -78,18 +87,8 @@ def _tscl_appendix_run(directory: Path) -> Path:
     curves = [(1000, START, K2, 0.2, K2), (2000, START, GOAL, 0.0, "target"),
               (3000, START, K2, 0.7, K2), (4000, START, GOAL, 0.25, "target"),
               (5000, START, DOOR, 0.1, DOOR)]
-    run = fake_run(directory, approach="tscl", seed=1, interactions=5000, success=0.0,
-                   converged=False, graph=LLM, curves=curves, graph_path="oracle.ltlf")
-    result = json.loads((run / "result.json").read_text())
-    result["edges"] = [{"src": START, "dst": GOAL, "status": "active", "interactions": 5000,
-                        "converged_at": None}]
-    (run / "result.json").write_text(json.dumps(result))
-    (run / "stats.json").write_text(json.dumps({"wall_s": 2.0, "edges": [
-        {"src": START, "dst": GOAL, "episodes": 6, "successes": 1}], "tasks": [
-        {"task": K2, "episodes": 50, "successes": 20}, {"task": DOOR, "episodes": 7,
-                                                         "successes": 1},
-        {"task": "target", "episodes": 6, "successes": 1}]}))
-    return run
+    return _one_policy_run(directory, 1, curves, (6, 1), {K2: (50, 20), DOOR: (7, 1),
+                                                          "target": (6, 1)})
 
 
 def _rows(directory: Path):
