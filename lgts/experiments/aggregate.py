@@ -36,7 +36,14 @@ from lgts.errors import InputError
 from lgts.io import read_json
 from lgts.rl.integrity import DamagedRunFile, reading
 from lgts.rl.names import APPROACHES, LLM_GRAPH_APPROACHES, SPEC_GRAPH_APPROACHES
-from lgts.rl.rundir import CURVES_FILE, RESULT_FILE, RUN_FILE, STATS_FILE, read_curves
+from lgts.rl.rundir import (
+    CURVES_FILE,
+    RESULT_FILE,
+    RUN_FILE,
+    RUN_FORMAT,
+    STATS_FILE,
+    read_curves,
+)
 from lgts.validate import check_float, check_int
 
 SWEEP_FILE = "sweep.json"
@@ -239,7 +246,8 @@ def collect(root: str | os.PathLike[str]) -> Collection:
                                         job["graph_kind"], job["seed"]))
     for run_path in sorted(root.rglob(RUN_FILE)):  # loose runs still training, or failed
         directory = run_path.parent
-        if directory.resolve() in covered or (directory / RESULT_FILE).is_file():
+        if directory.resolve() in covered or (directory / RESULT_FILE).is_file() \
+                or not _is_run_file(run_path):
             continue
         covered.add(directory.resolve())
         name = _loose_setting(_config(directory), {})
@@ -526,6 +534,15 @@ def _stats(path: Path) -> dict[str, Any]:
         with reading(path, "stats file"):
             check_float("wall_s", stats["wall_s"], low=0)
     return stats
+
+
+def _is_run_file(path: Path) -> bool:
+    """Whether ``path`` is an lgts ``run.json`` (a file of that name from elsewhere is not)."""
+    try:
+        data = read_json(path)
+    except InputError:
+        return False
+    return isinstance(data, dict) and data.get("format") == RUN_FORMAT
 
 
 def _run_file(path: Path) -> dict[str, Any]:

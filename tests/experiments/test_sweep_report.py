@@ -205,8 +205,14 @@ def test_loose_runs_without_a_result_are_not_finished(runs, capsys):
     fake_run(run, approach="lgts", seed=2, interactions=7, success=1.0, converged=False,
              graph=LLM, env_kwargs={"size": 10})
     (run / "result.json").unlink()
+    other = runs / "notes"  # a run.json that is not an lgts run's: not a run
+    other.mkdir()
+    (other / "run.json").write_text('{"tool": "elsewhere"}')
+    (runs / "notes2").mkdir()
+    (runs / "notes2" / "run.json").write_text("not json")
     setting = next(s for s in collect(runs).settings if s.name == "LgTS-DoorKey-v0")
     assert setting.unfinished == ["big/lgts-2"] and len(setting.runs) == 2
+    assert all(not s.name.startswith("?") for s in collect(runs).settings)
     # a setting of which nothing has finished still has its line in the CSV
     lone = runs / "long" / "lgts-0"
     (lone / "result.json").unlink()
