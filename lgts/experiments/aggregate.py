@@ -252,7 +252,7 @@ def collect(root: str | os.PathLike[str]) -> Collection:
         covered.add(directory.resolve())
         name = _loose_setting(_config(directory), {})
         settings.setdefault(name, SettingRuns(name=name)).unfinished.append(
-            _relative_name(directory, root))
+            relative_name(directory, root))
     for result_path in sorted(root.rglob(RESULT_FILE)):
         directory = result_path.parent
         if directory.resolve() in covered:
@@ -432,8 +432,12 @@ def _loose_setting(config: Mapping[str, Any], result: Mapping[str, Any]) -> str:
     return env + "".join(f" {k}={json.dumps(v)}" for k, v in sorted(kwargs.items()))
 
 
-def _relative_name(directory: Path, root: Path) -> str:
-    name = directory.relative_to(root).as_posix()
+def relative_name(directory: Path, root: Path) -> str:
+    """``directory`` relative to ``root`` (its own name when it is ``root``)."""
+    try:
+        name = directory.resolve().relative_to(root.resolve()).as_posix()
+    except ValueError:
+        return directory.as_posix()
     return name if name != "." else directory.resolve().name
 
 

@@ -41,11 +41,11 @@ import csv
 import io
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path  # noqa: F401  (the examples use it)
 from typing import Any, NamedTuple
 
 from lgts.errors import InputError
-from lgts.experiments.aggregate import Collection, Run
+from lgts.experiments.aggregate import Collection, Run, relative_name
 from lgts.experiments.tables import unfinished_note
 from lgts.graphs.subgoal import edge_name
 from lgts.rl.integrity import reading
@@ -160,7 +160,7 @@ def edge_table(collection: Collection) -> list[SettingEdges]:
             known.index(r.approach) if r.approach in known else len(known), r.approach,
             r.seed, str(r.directory)))
         out.append(SettingEdges(setting.name, [
-            RunEdges(r, _relative(r.directory, collection.root), edge_rows(r)) for r in runs],
+            RunEdges(r, relative_name(r.directory, collection.root), edge_rows(r)) for r in runs],
             list(setting.unfinished)))
     return out
 
@@ -277,14 +277,6 @@ def _counts(entry: dict[str, Any], where: str) -> _Counts:
     failures = check_int(f"{where}: chain_failures", entry.get("chain_failures"), low=0,
                          high=attempts)
     return _Counts(episodes, successes, attempts, failures)
-
-
-def _relative(directory: Path, root: Path) -> str:
-    try:
-        name = directory.resolve().relative_to(root.resolve()).as_posix()
-    except ValueError:
-        return directory.as_posix()
-    return name if name != "." else directory.resolve().name
 
 
 def _heading(entry: RunEdges) -> str:
